@@ -1,0 +1,601 @@
+"""On-line adaptive network NN2 (Kim & Calise 1997, Sec. II.B and III.C).
+
+Per attitude channel ``i in (phi, theta, psi)`` the controller applies the pseudo-control
+(Eq. 7)
+
+    u_i = v_i - u_ad_i,        v_i = u_pd_i + x''_c_i,
+    u_pd_i = kp_i (x_c_i - x_i) + kd_i (x'_c_i - x'_i)          (Eq. 8)
+
+and the plant is ``x''_i = u_i + Delta_i`` (Eq. 5), so the tracking error
+``e_i = [x_c_i - x_i, x'_c_i - x'_i]`` (Eq. 9) obeys ``e' = A e + b (u_ad - Delta)``
+(Eqs. 10-11). NN2 is linear in its weights, ``u_ad_i = w_i^T beta(M, alpha, h, u_i)``
+(Eqs. 17, 29-30); because ``u_i`` itself contains ``u_ad_i`` the output is the fixed point of
+Eq. 16. The weights follow Eq. 31, ``w_i' = -gamma_i s_i beta_i`` with ``s_i = e_i^T P_i b``
+(Eq. 32), optionally with the dead zone of Eq. 22/25 and two robustness modifications that are
+*not* in the paper (e-modification, projection onto a ball), all off by default.
+
+Sign of Eq. 31 (checked): with ``e = x_c - x`` and forcing ``u_ad - Delta`` the Lyapunov
+derivative (A4-A5) is ``V' = -e^T e / 2 + s w~^T beta + (1/gamma) w~^T w~' + s (Delta*^ - Delta)``,
+so ``w' = -gamma s beta`` cancels the cross term exactly: the sign *as printed* is consistent.
+Intuition: if ``u_ad`` is too small (``u_ad < Delta``) the error settles at
+``x_c - x ~ (u_ad - Delta)/kp < 0``, i.e. ``s < 0``, and ``w' = -gamma s beta`` raises ``u_ad``.
+The scalar-plant tests in ``tests/test_nn2.py`` confirm it (the flipped sign diverges).
+Flip it only if your error is defined as ``x - x_c``.
+
+Flat basis ordering (Eq. 30), k-major: index ``j = ((k * 5 + l) * 2 + m) * 4 + n`` for
+``phi_k(M) * alpha^l * hn^m * un^n`` with ``k = 0..20, l = 0..4, m = 0..1, n = 0..3``,
+``hn = h_ft / 40000`` and ``un = u_i / u_scale_i``. The first 210 entries of the (21, 5, 2)
+block, ``phi_k(M) alpha^l hn^m``, are the "base" part shared by all channels; ``beta`` is
+``base (x) [1, un, un^2, un^3]``. Hence ``w_i^T beta`` is a cubic polynomial in ``un`` whose
+four coefficients are ``base @ W_i`` -- this is what makes the fixed point cheap.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from agents.basis import gaussian_rbf, monomials, sigma_pi
+
+__all__ = [
+    "CHANNELS",
+    "MACH_CENTRES",
+    "NN2",
+    "FixedPointResult",
+    "NN2Config",
+    "adaptation_rate",
+    "error_signal",
+    "lyapunov_p",
+    "neighbour_widths",
+    "nn2_base",
+    "nn2_basis",
+    "nn2_basis_channels",
+    "p_norm",
+    "p_norm_from_gains",
+    "project_to_ball",
+    "solve_fixed_point",
+    "solve_u_ad",
+    "u_polynomial_coeffs",
+]
+
+CHANNELS = ("phi", "theta", "psi")
+
+# 21 Mach centres over 0.3-1.6, denser in the transonic band (Sec. III.C): spacing 0.10 at low
+# Mach grading to 0.05 at 0.80-0.90, 0.03 in 0.94-1.06, 0.04-0.05 up to 1.15 and 0.07-0.10 above.
+MACH_CENTRES: tuple[float, ...] = (
+    0.30, 0.40, 0.50, 0.60, 0.68, 0.75, 0.80,
+    0.85, 0.90, 0.94, 0.97, 1.00, 1.03, 1.06, 1.10, 1.15,
+    1.22, 1.30, 1.40, 1.50, 1.60,
+)  # fmt: skip
+
+
+# ----------------------------------------------------------------------------- Lyapunov / errors
+
+
+def _p_entries(kp: ArrayLike, kd: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Entries ``(p11, p12, p22)`` of Eq. 24."""
+    kp = np.asarray(kp, dtype=float)
+    kd = np.asarray(kd, dtype=float)
+    c = 1.0 + 1.0 / kp
+    p12 = 0.5 / kp
+    p22 = 0.5 * c / kd
+    p11 = 0.5 * kd / kp + 0.5 * kp * c / kd
+    return p11, p12, p22
+
+
+def lyapunov_p(kp: ArrayLike, kd: ArrayLike) -> NDArray[np.float64]:
+    """Closed-form ``P`` (Eq. 24) solving ``P A + A^T P = -I`` (Eq. 23), ``A`` from Eq. 11.
+
+    ``A = [[0, 1], [-kp, -kd]]``; ``kp [1/s^2]``, ``kd [1/s]`` broadcast to ``(...)``, result
+    ``(..., 2, 2)``, symmetric positive definite for ``kp, kd > 0``.
+    """
+    p11, p12, p22 = _p_entries(kp, kd)
+    p11, p12, p22 = np.broadcast_arrays(p11, p12, p22)
+    return np.stack([np.stack([p11, p12], -1), np.stack([p12, p22], -1)], -2)
+
+
+def error_signal(e: ArrayLike, e_dot: ArrayLike, kp: ArrayLike, kd: ArrayLike) -> np.ndarray:
+    """Training signal ``s = e^T P b`` with ``b = [0, 1]^T`` (Eq. 32).
+
+    ``s = e / (2 kp) + (1 + 1/kp) e_dot / (2 kd)`` with the error ``e = x_c - x`` (Eq. 9) in rad
+    and ``e_dot = x'_c - x'`` in rad/s. Broadcasts over channels.
+    """
+    _, p12, p22 = _p_entries(kp, kd)
+    return p12 * np.asarray(e, dtype=float) + p22 * np.asarray(e_dot, dtype=float)
+
+
+def p_norm(e: ArrayLike, e_dot: ArrayLike, P: ArrayLike) -> np.ndarray:
+    """``||e||_P = sqrt(e^T P e)`` for ``e = [e, e_dot]`` (Eq. 22); ``P`` is ``(..., 2, 2)``."""
+    P = np.asarray(P, dtype=float)
+    e = np.asarray(e, dtype=float)
+    e_dot = np.asarray(e_dot, dtype=float)
+    q = P[..., 0, 0] * e * e + (P[..., 0, 1] + P[..., 1, 0]) * e * e_dot + P[..., 1, 1] * e_dot**2
+    return np.sqrt(np.maximum(q, 0.0))
+
+
+def p_norm_from_gains(e: ArrayLike, e_dot: ArrayLike, kp: ArrayLike, kd: ArrayLike) -> np.ndarray:
+    """``||e||_P`` (Eq. 22) with ``P`` from the PD gains (Eq. 24), without forming ``P``."""
+    p11, p12, p22 = _p_entries(kp, kd)
+    e = np.asarray(e, dtype=float)
+    e_dot = np.asarray(e_dot, dtype=float)
+    return np.sqrt(np.maximum(p11 * e * e + 2.0 * p12 * e * e_dot + p22 * e_dot * e_dot, 0.0))
+
+
+# ----------------------------------------------------------------------------- configuration
+
+
+def neighbour_widths(centres: ArrayLike, factor: float = 1.0) -> NDArray[np.float64]:
+    """Gaussian widths (std. dev.) = ``factor`` x mean gap to the neighbouring centres.
+
+    End centres use their single gap. ``centres`` must be strictly increasing.
+    """
+    c = np.asarray(centres, dtype=float)
+    if c.size < 2 or np.any(np.diff(c) <= 0):
+        raise ValueError("need >= 2 strictly increasing centres")
+    gaps = np.diff(c)
+    w = np.empty_like(c)
+    w[0], w[-1] = gaps[0], gaps[-1]
+    w[1:-1] = 0.5 * (gaps[:-1] + gaps[1:])
+    return factor * w
+
+
+def _tuple3(x: Any, name: str) -> tuple[float, float, float]:
+    a = np.broadcast_to(np.asarray(x, dtype=float), (3,))
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite")
+    return tuple(float(v) for v in a)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class NN2Config:
+    """Configuration of the three NN2 networks (Eqs. 22, 29-31); defaults follow Sec. III.C.
+
+    Basis (Eq. 30): Gaussians in Mach at ``mach_centres`` with std. dev. ``mach_widths``
+    (default: :func:`neighbour_widths` x ``mach_width_factor``), ``alpha [rad]`` powers
+    ``0..alpha_max_power``, ``h_ft / altitude_scale_ft`` powers ``0..altitude_max_power``,
+    ``u_i / u_scale_i`` powers ``0..u_max_power`` (``u_scale`` in rad/s^2, one per channel,
+    chosen so the normalized pseudo-control is O(1)).
+
+    Adaptation: ``gamma`` (3,) learning rates; ``dead_zone`` (3,) ``E_i`` on ``||e||_P``
+    (Eq. 22; 0 = off, as in the paper); ``sigma`` (3,) e-modification gain (beyond the paper,
+    Narendra-Annaswamy: ``w' += -gamma sigma |s| w``; 0 = off); ``w_max`` radius of the ball
+    ``||w_i||_2 <= w_max`` enforced by projection after each update (beyond the paper; None =
+    off). Scalars broadcast to the three channels.
+
+    Fixed point (Eq. 16): at most ``fixed_point_iterations`` Newton steps, stop when
+    ``|u_ad - w^T beta(v - u_ad)| <= fixed_point_tol`` (rad/s^2).
+
+    Default ``gamma``: with the paper's attitude gains (kp = 76.6, kd = 12.4) ``s`` is small
+    (``s ~ 0.0065 e + 0.041 e_dot``), so ``gamma ~ 1e3`` is needed for adaptation on a
+    time scale of about a second; tune per application.
+    """
+
+    mach_centres: tuple[float, ...] = MACH_CENTRES
+    mach_widths: tuple[float, ...] | None = None
+    mach_width_factor: float = 1.0
+    alpha_max_power: int = 4
+    altitude_max_power: int = 1
+    u_max_power: int = 3
+    altitude_scale_ft: float = 40000.0
+    u_scale: tuple[float, float, float] = (5.0, 2.0, 1.0)
+    gamma: tuple[float, float, float] = (1000.0, 1000.0, 1000.0)
+    dead_zone: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    sigma: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    w_max: tuple[float, float, float] | None = None
+    fixed_point_iterations: int = 10
+    fixed_point_tol: float = 1e-10
+
+    def __post_init__(self) -> None:
+        c = tuple(float(v) for v in np.asarray(self.mach_centres, dtype=float).ravel())
+        object.__setattr__(self, "mach_centres", c)
+        if self.mach_widths is None:
+            w = tuple(float(v) for v in neighbour_widths(c, self.mach_width_factor))
+        else:
+            w = tuple(float(v) for v in np.asarray(self.mach_widths, dtype=float).ravel())
+        if len(w) != len(c) or min(w) <= 0:
+            raise ValueError("mach_widths must be positive, one per centre")
+        object.__setattr__(self, "mach_widths", w)
+        for name in ("u_scale", "gamma", "dead_zone", "sigma"):
+            object.__setattr__(self, name, _tuple3(getattr(self, name), name))
+        if self.w_max is not None:
+            object.__setattr__(self, "w_max", _tuple3(self.w_max, "w_max"))
+        if min(self.u_scale) <= 0 or self.altitude_scale_ft <= 0:
+            raise ValueError("u_scale and altitude_scale_ft must be positive")
+        if min(self.gamma) < 0 or min(self.dead_zone) < 0 or min(self.sigma) < 0:
+            raise ValueError("gamma, dead_zone and sigma must be >= 0")
+        if self.w_max is not None and min(self.w_max) <= 0:
+            raise ValueError("w_max must be positive")
+        if self.fixed_point_iterations < 1 or self.fixed_point_tol <= 0:
+            raise ValueError("need fixed_point_iterations >= 1 and fixed_point_tol > 0")
+
+    @property
+    def n_mach(self) -> int:
+        """Number of Mach Gaussians (21)."""
+        return len(self.mach_centres)
+
+    @property
+    def n_base(self) -> int:
+        """Size of the shared ``phi_k(M) alpha^l h^m`` block (210)."""
+        return self.n_mach * (self.alpha_max_power + 1) * (self.altitude_max_power + 1)
+
+    @property
+    def n_basis(self) -> int:
+        """Weights per channel (Eq. 30: 21 * 5 * 2 * 4 = 840)."""
+        return self.n_base * (self.u_max_power + 1)
+
+    @cached_property
+    def centres_array(self) -> np.ndarray:
+        return np.array(self.mach_centres)
+
+    @cached_property
+    def widths_array(self) -> np.ndarray:
+        return np.array(self.mach_widths)
+
+    @cached_property
+    def u_scale_array(self) -> np.ndarray:
+        return np.array(self.u_scale)
+
+
+# ----------------------------------------------------------------------------- basis (Eq. 30)
+
+
+def nn2_base(
+    mach: ArrayLike, alpha_rad: ArrayLike, altitude_ft: ArrayLike, config: NN2Config
+) -> NDArray[np.float64]:
+    """Shared block ``phi_k(M) alpha^l (h/h_scale)^m``, shape ``(...,) -> (..., 210)``, k-major."""
+    phi = gaussian_rbf(mach, config.centres_array, config.widths_array)
+    a = monomials(alpha_rad, config.alpha_max_power)
+    hn = monomials(np.asarray(altitude_ft, dtype=float) / config.altitude_scale_ft,
+                   config.altitude_max_power)  # fmt: skip
+    return sigma_pi(phi, a, hn)
+
+
+def nn2_basis(
+    mach: ArrayLike,
+    alpha_rad: ArrayLike,
+    altitude_ft: ArrayLike,
+    u: ArrayLike,
+    config: NN2Config,
+    *,
+    channel: int = 0,
+) -> NDArray[np.float64]:
+    """One channel's basis ``beta = phi_k(M) alpha^l h^m u^n`` (Eq. 30), ``(...) -> (..., 840)``.
+
+    ``u`` is that channel's pseudo-control in rad/s^2, normalized by ``config.u_scale[channel]``.
+    Flat ordering k-major: ``j = ((k*5 + l)*2 + m)*4 + n``.
+    """
+    base = nn2_base(mach, alpha_rad, altitude_ft, config)
+    un = np.asarray(u, dtype=float) / config.u_scale[channel]
+    return sigma_pi(base, monomials(un, config.u_max_power))
+
+
+def nn2_basis_channels(
+    mach: ArrayLike, alpha_rad: ArrayLike, altitude_ft: ArrayLike, u: ArrayLike, config: NN2Config
+) -> NDArray[np.float64]:
+    """All three channels at once: ``u (..., 3)`` -> ``beta (..., 3, 840)`` (Eqs. 29-30).
+
+    ``mach``, ``alpha_rad``, ``altitude_ft`` are scalars or ``(...)``; the shared block is
+    computed once and combined with each channel's ``u_i / u_scale_i`` powers.
+    """
+    base = nn2_base(mach, alpha_rad, altitude_ft, config)
+    un = np.asarray(u, dtype=float) / config.u_scale_array
+    return sigma_pi(base[..., None, :], monomials(un, config.u_max_power))
+
+
+# ----------------------------------------------------------------------------- adaptation law
+
+
+def _is_zero(x: Any) -> bool:
+    if isinstance(x, (int, float)):
+        return x == 0
+    return not np.any(x)
+
+
+def adaptation_rate(
+    s: ArrayLike,
+    beta: ArrayLike,
+    gamma: ArrayLike,
+    *,
+    weights: ArrayLike | None = None,
+    e_norm_p: ArrayLike | None = None,
+    dead_zone: ArrayLike = 0.0,
+    sigma: ArrayLike = 0.0,
+) -> NDArray[np.float64]:
+    """Weight rate ``w' = -gamma s beta`` (Eqs. 25, 31), zero inside the dead zone (Eq. 22).
+
+    ``s (...)`` from :func:`error_signal` (error ``e = x_c - x``), ``beta (..., N)``,
+    ``gamma`` broadcast to ``(...)``. The sign is the paper's as printed; it is the one that
+    makes the cross term of the Lyapunov derivative (A4-A5) vanish for the error dynamics
+    ``e' = A e + b (u_ad - Delta)`` (Eq. 10) with ``u = v - u_ad`` (Eq. 7), see module doc.
+
+    Options: ``sigma > 0`` adds the e-modification ``-gamma sigma |s| w`` (needs ``weights``);
+    if ``e_norm_p`` (``||e||_P``, Eq. 22) is given, ``w'`` is exactly 0 where
+    ``e_norm_p <= dead_zone`` (required when any ``dead_zone > 0``).
+    """
+    s = np.asarray(s, dtype=float)
+    gs = np.multiply(gamma, s)
+    w_dot = -gs[..., None] * beta
+    if not _is_zero(sigma):
+        if weights is None:
+            raise ValueError("e-modification (sigma > 0) needs the current weights")
+        w_dot -= (np.multiply(gamma, sigma) * np.abs(s))[..., None] * weights
+    if e_norm_p is not None:
+        inside = np.asarray(e_norm_p) <= dead_zone
+        w_dot = np.where(inside[..., None], 0.0, w_dot)
+    elif not _is_zero(dead_zone):
+        raise ValueError("a dead zone needs e_norm_p = ||e||_P")
+    return w_dot
+
+
+def project_to_ball(w: ArrayLike, w_max: ArrayLike | None) -> NDArray[np.float64]:
+    """Radial projection onto ``{||w_i||_2 <= w_max}`` along the last axis (beyond the paper).
+
+    ``w_max`` broadcasts to ``w.shape[:-1]``; ``None`` returns ``w`` unchanged. Rows inside the
+    ball are returned bit-identical.
+    """
+    w = np.asarray(w, dtype=float)
+    if w_max is None:
+        return w
+    norm = np.sqrt(np.einsum("...i,...i->...", w, w))
+    outside = norm > w_max
+    if not np.any(outside):
+        return w
+    scale = np.where(outside, np.divide(w_max, np.where(outside, norm, 1.0)), 1.0)
+    return w * scale[..., None]
+
+
+# ----------------------------------------------------------------------------- fixed point (16)
+
+
+class FixedPointResult(NamedTuple):
+    """Solution of Eq. 16 per channel: ``u_ad`` (rad/s^2), ``converged`` (bool), the final
+    residual ``u_ad - w^T beta(v - u_ad)`` and the number of Newton steps taken."""
+
+    u_ad: np.ndarray
+    converged: np.ndarray
+    residual: np.ndarray
+    iterations: int
+
+
+def u_polynomial_coeffs(
+    weights: ArrayLike, base: ArrayLike, u_max_power: int
+) -> NDArray[np.float64]:
+    """Coefficients ``c_n`` of ``w^T beta = sum_n c_n un^n`` for a ``base (x) un^n`` basis.
+
+    ``weights (..., B*(u_max_power+1))`` in k-major order with ``n`` fastest, ``base (..., B)``
+    (broadcast against the weights' leading dims) -> ``(..., u_max_power + 1)``.
+    """
+    w = np.asarray(weights, dtype=float)
+    b = np.asarray(base, dtype=float)
+    W = w.reshape(*w.shape[:-1], b.shape[-1], u_max_power + 1)
+    return np.matmul(b[..., None, :], W)[..., 0, :]
+
+
+def solve_fixed_point(
+    coeffs: ArrayLike,
+    v: ArrayLike,
+    u_scale: ArrayLike,
+    *,
+    u_ad0: ArrayLike | None = None,
+    max_iter: int = 10,
+    tol: float = 1e-10,
+) -> FixedPointResult:
+    """Solve ``u_ad = p((v - u_ad) / u_scale)`` with ``p(z) = sum_n coeffs[..., n] z^n`` (Eq. 16).
+
+    Newton's method on the scalar residual ``G(a) = a - p((v - a)/u_scale)``,
+    ``G'(a) = 1 + p'(z)/u_scale``, vectorized over channels and warm-started at ``u_ad0``
+    (previous step's solution; 0 if None). Stops when ``max|G| <= tol`` or after ``max_iter``
+    steps. If it does not converge, the last iterate is returned with ``converged = False``
+    (non-finite iterates are replaced by ``u_ad0``). Newton is used rather than the plain
+    iteration ``a <- p(z)`` because it also converges where ``|p'(z)| >= u_scale`` (no
+    contraction) and needs 1-2 steps from a warm start.
+    """
+    c = np.asarray(coeffs, dtype=float)
+    v = np.asarray(v, dtype=float)
+    deg = c.shape[-1] - 1
+    inv_s = 1.0 / np.asarray(u_scale, dtype=float)
+    shape = np.broadcast_shapes(v.shape, c.shape[:-1])
+    a0 = np.zeros(shape) if u_ad0 is None else np.broadcast_to(np.asarray(u_ad0, float), shape)
+    a = a0
+    cols = list(np.moveaxis(c, -1, 0))  # c_0 .. c_deg, each (...)
+    dcols = [n * cols[n] for n in range(1, deg + 1)]  # coefficients of p'(z)
+    it = 0
+    while True:
+        z = (v - a) * inv_s
+        p = cols[deg]
+        for n in range(deg - 1, -1, -1):  # Horner over the (fixed, small) degree
+            p = p * z + cols[n]
+        g = a - p
+        conv = abs(g) <= tol
+        if it >= max_iter or conv.all():
+            break
+        if deg >= 1:
+            dp = dcols[-1]
+            for n in range(deg - 2, -1, -1):
+                dp = dp * z + dcols[n]
+            gp = 1.0 + dp * inv_s
+            if not gp.all():  # exact zero slope: avoid 0-division (huge but finite step)
+                gp = np.where(gp == 0.0, 1e-12, gp)
+            a = a - g / gp
+        else:
+            a = p
+        it += 1
+    if not conv.all():
+        bad = ~np.isfinite(a)
+        if bad.any():
+            a = np.where(bad, a0, a)
+    return FixedPointResult(a, conv, g, it)
+
+
+def solve_u_ad(
+    weights: ArrayLike,
+    base_basis_parts: ArrayLike,
+    u_pd_plus_xddot_c: ArrayLike,
+    config: NN2Config,
+    *,
+    u_ad0: ArrayLike | None = None,
+) -> FixedPointResult:
+    """Fixed point of Eq. 16 for the three channels: ``u_ad = w^T beta(M, alpha, h, v - u_ad)``.
+
+    ``weights (3, 840)``, ``base_basis_parts`` = :func:`nn2_base` ``(210,)`` (or ``(3, 210)``),
+    ``v = u_pd + x''_c`` ``(3,)`` in rad/s^2. See :func:`solve_fixed_point` for the method and
+    the non-convergence behaviour.
+    """
+    c = u_polynomial_coeffs(weights, base_basis_parts, config.u_max_power)
+    return solve_fixed_point(
+        c,
+        u_pd_plus_xddot_c,
+        config.u_scale_array,
+        u_ad0=u_ad0,
+        max_iter=config.fixed_point_iterations,
+        tol=config.fixed_point_tol,
+    )
+
+
+# ----------------------------------------------------------------------------- stateful network
+
+
+class NN2:
+    """The three on-line networks NN2_phi, NN2_theta, NN2_psi (Eqs. 29-31) and their state.
+
+    Per control step: ``u_ad, beta, info = nn2.output(M, alpha, h, v)`` with
+    ``v = u_pd + x''_c`` (3,), apply ``u = v - u_ad`` (Eq. 7), then
+    ``nn2.update(dt, e, e_dot, beta, kp, kd)`` with ``e = x_c - x`` (Eq. 9) at the same step.
+
+    Diagnostics after each call: ``weights`` (3, 840), ``weight_norms`` (3,), ``u_ad`` (3,),
+    ``u`` (3,), ``converged`` (3,), ``s`` (3,), ``e_norm_p`` (3,), ``dead_zone_active`` (3,).
+    """
+
+    def __init__(self, config: NN2Config | None = None) -> None:
+        self.config = config if config is not None else NN2Config()
+        cfg = self.config
+        self._centres = cfg.centres_array
+        self._widths = cfg.widths_array
+        self._inv_h = 1.0 / cfg.altitude_scale_ft
+        self._u_scale = cfg.u_scale_array
+        self._inv_u = 1.0 / self._u_scale
+        self._gamma = np.array(cfg.gamma)
+        self._dead_zone = np.array(cfg.dead_zone)
+        self._dead_zone_on = any(cfg.dead_zone)
+        self._p_key: Any = None
+        self._p: tuple[np.ndarray, ...] = _p_entries(np.ones(3), np.ones(3))
+        self._sigma: float | np.ndarray = np.array(cfg.sigma) if any(cfg.sigma) else 0.0
+        self._w_max = None if cfg.w_max is None else np.array(cfg.w_max)
+        self.weights = np.zeros((3, cfg.n_basis))
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the weights and all diagnostics (start of an episode)."""
+        self.weights[...] = 0.0
+        self.u_ad = np.zeros(3)
+        self.u = np.zeros(3)
+        self.converged = np.ones(3, dtype=bool)
+        self.s = np.zeros(3)
+        self._e = np.zeros(3)
+        self._e_dot = np.zeros(3)
+        self._e_norm: np.ndarray | None = None
+
+    @property
+    def weight_norms(self) -> np.ndarray:
+        """``||w_i||_2`` per channel (3,)."""
+        return np.sqrt(np.einsum("ij,ij->i", self.weights, self.weights))
+
+    def base(self, mach: float, alpha_rad: float, altitude_ft: float) -> np.ndarray:
+        """Shared block ``phi_k(M) alpha^l h^m`` (210,) at one flight condition."""
+        phi = gaussian_rbf(mach, self._centres, self._widths)
+        a = monomials(alpha_rad, self.config.alpha_max_power)
+        h = monomials(altitude_ft * self._inv_h, self.config.altitude_max_power)
+        return sigma_pi(phi, a, h)
+
+    def output(
+        self, mach: float, alpha_rad: float, altitude_ft: float, v: ArrayLike
+    ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
+        """``u_ad`` (3,) [rad/s^2] solving Eq. 16, the basis ``beta`` (3, 840) at ``u = v - u_ad``
+        and ``info`` (converged, residual, iterations, u). ``v = u_pd + x''_c`` (3,)."""
+        cfg = self.config
+        v = np.asarray(v, dtype=float)
+        base = self.base(mach, alpha_rad, altitude_ft)
+        coeffs = u_polynomial_coeffs(self.weights, base, cfg.u_max_power)
+        res = solve_fixed_point(
+            coeffs,
+            v,
+            self._u_scale,
+            u_ad0=self.u_ad,
+            max_iter=cfg.fixed_point_iterations,
+            tol=cfg.fixed_point_tol,
+        )
+        u = v - res.u_ad
+        beta = sigma_pi(base, monomials(u * self._inv_u, cfg.u_max_power))
+        self.u_ad = res.u_ad
+        self.u = u
+        self.converged = res.converged
+        info = {
+            "converged": res.converged,
+            "residual": res.residual,
+            "iterations": res.iterations,
+            "u": u,
+        }
+        return res.u_ad, beta, info
+
+    def update(
+        self,
+        dt_s: float,
+        e: ArrayLike,
+        e_dot: ArrayLike,
+        beta: ArrayLike,
+        kp: ArrayLike,
+        kd: ArrayLike,
+    ) -> None:
+        """Integrate Eq. 31 over one step of ``dt_s`` seconds by explicit Euler.
+
+        ``w <- w + dt * w'(e, e_dot, beta)`` with ``e = x_c - x`` [rad], ``e_dot`` [rad/s],
+        ``beta`` from :meth:`output` at the same step, and the PD gains ``kp, kd`` (3,)
+        defining ``P`` (Eq. 24). Projection (if ``w_max``) is applied after the step.
+        """
+        p11, p12, p22 = self._p_cached(kp, kd)
+        e = np.asarray(e, dtype=float)
+        e_dot = np.asarray(e_dot, dtype=float)
+        s = p12 * e + p22 * e_dot
+        e_norm = None
+        if self._dead_zone_on:
+            e_norm = np.sqrt(p11 * e * e + 2.0 * p12 * e * e_dot + p22 * e_dot * e_dot)
+        w_dot = adaptation_rate(
+            s,
+            beta,
+            self._gamma,
+            weights=self.weights,
+            e_norm_p=e_norm,
+            dead_zone=self._dead_zone if self._dead_zone_on else 0.0,
+            sigma=self._sigma,
+        )
+        self.weights += dt_s * w_dot
+        if self._w_max is not None:
+            self.weights = project_to_ball(self.weights, self._w_max)
+        self.s = s
+        self._e, self._e_dot, self._e_norm = e, e_dot, e_norm
+
+    def _p_cached(self, kp: ArrayLike, kd: ArrayLike) -> tuple[np.ndarray, ...]:
+        """Eq. 24 entries, recomputed only when the gain values change."""
+        key = (np.asarray(kp, dtype=float).tolist(), np.asarray(kd, dtype=float).tolist())
+        if key != self._p_key:
+            self._p_key = key
+            self._p = _p_entries(kp, kd)
+        return self._p
+
+    @property
+    def e_norm_p(self) -> np.ndarray:
+        """``||e_i||_P`` (Eq. 22) at the last :meth:`update` (3,)."""
+        if self._e_norm is None:
+            p11, p12, p22 = self._p
+            e, ed = self._e, self._e_dot
+            self._e_norm = np.sqrt(p11 * e * e + 2.0 * p12 * e * ed + p22 * ed * ed)
+        return self._e_norm
+
+    @property
+    def dead_zone_active(self) -> np.ndarray:
+        """Per channel: was ``||e||_P <= E`` (no adaptation) at the last :meth:`update` (3,)."""
+        return self.e_norm_p <= self._dead_zone

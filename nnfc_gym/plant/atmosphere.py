@@ -1,0 +1,65 @@
+"""The 1976 U.S. Standard Atmosphere as JSBSim models it (US customary units), vectorized.
+
+Used by the model evaluator to turn (Mach, altitude) into dynamic pressure and true airspeed; a
+test holds it to JSBSim's own atmosphere.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+EARTH_RADIUS_FT = 20855531.5  # JSBSim FGStandardAtmosphere: geometric to geopotential altitude
+R_AIR = 1716.557  # ft lbf / (slug R)
+GAMMA = 1.4
+G0_FPS2 = 32.174049
+
+# Geopotential base altitudes (ft), base temperatures (R) and lapse rates (R/ft) to 100 km.
+_H = np.array([0.0, 36089.2388, 65616.7979, 104986.8766, 154199.4751, 167322.8346, 232939.6325])
+_LAPSE = np.array([-0.00356616, 0.0, 0.000548640, 0.00153619, 0.0, -0.00153619, -0.00109728])
+_T0 = 518.67
+_P0 = 2116.228
+
+
+def _bases() -> tuple[np.ndarray, np.ndarray]:
+    t = [_T0]
+    p = [_P0]
+    for i in range(len(_H) - 1):
+        dh = _H[i + 1] - _H[i]
+        tb, pb, lr = t[-1], p[-1], _LAPSE[i]
+        if lr == 0.0:
+            p.append(pb * np.exp(-G0_FPS2 * dh / (R_AIR * tb)))
+        else:
+            p.append(pb * (tb / (tb + lr * dh)) ** (G0_FPS2 / (R_AIR * lr)))
+        t.append(tb + lr * dh)
+    return np.array(t), np.array(p)
+
+
+_TB, _PB = _bases()
+
+
+def standard_atmosphere(altitude_ft: np.ndarray | float) -> tuple[np.ndarray, ...]:
+    """Return (temperature_R, pressure_psf, density_slug_ft3, sound_speed_fps) at geometric
+    altitude above sea level (ft)."""
+    h = np.asarray(altitude_ft, dtype=float)
+    hg = h * EARTH_RADIUS_FT / (EARTH_RADIUS_FT + h)
+    i = np.clip(np.searchsorted(_H, hg, side="right") - 1, 0, len(_H) - 1)
+    lr = _LAPSE[i]
+    tb = _TB[i]
+    dh = hg - _H[i]
+    temp = tb + lr * dh
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p_grad = _PB[i] * (tb / temp) ** np.where(lr != 0.0, G0_FPS2 / (R_AIR * lr), 0.0)
+    p_iso = _PB[i] * np.exp(-G0_FPS2 * dh / (R_AIR * tb))
+    pressure = np.where(lr != 0.0, p_grad, p_iso)
+    rho = pressure / (R_AIR * temp)
+    a = np.sqrt(GAMMA * R_AIR * temp)
+    return temp, pressure, rho, a
+
+
+def flight_condition(
+    mach: np.ndarray | float, altitude_ft: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return (true airspeed ft/s, dynamic pressure psf) at a Mach number and altitude (ft)."""
+    _, _, rho, a = standard_atmosphere(altitude_ft)
+    vt = np.asarray(mach, dtype=float) * a
+    return vt, 0.5 * rho * vt * vt

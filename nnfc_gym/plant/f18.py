@@ -1,0 +1,401 @@
+"""The F/A-18 plant: the project's JSBSim aircraft, stepped at a fixed dt.
+
+``F18Plant`` owns one ``jsbsim.FGFDMExec`` loaded with the package's own aircraft, engine and
+systems folders, and reuses it across resets. Commands and state go through cached property
+nodes, so the per-step work besides JSBSim's own is a handful of C++ calls.
+
+Units (US customary, as JSBSim and the paper): deg, deg/s, ft, ft/s, psf, lbf, g.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import jsbsim
+import numpy as np
+
+from nnfc_gym.plant.paths import AIRCRAFT_NAME, AIRCRAFT_ROOT
+
+DEFAULT_DT_S = 0.0058
+"""The paper's integration step (s)."""
+
+SURFACES = ("left_stabilator", "right_stabilator", "rudder", "aileron")
+"""Control surfaces, in the order of the failure and position APIs."""
+_SURFACE_KEY = {
+    "left_stabilator": "left-stab",
+    "right_stabilator": "right-stab",
+    "rudder": "rudder",
+    "aileron": "aileron",
+}
+SURFACE_LIMITS_DEG = {
+    "left_stabilator": (-24.0, 10.5),
+    "right_stabilator": (-24.0, 10.5),
+    "rudder": (-30.0, 30.0),
+    "aileron": (-25.0, 45.0),
+}
+"""Position limits of each surface (deg), as in ``systems/f18-fcs.xml``."""
+SURFACE_RATE_LIMITS_DEG_S = {
+    "left_stabilator": 40.0,
+    "right_stabilator": 40.0,
+    "rudder": 82.0,
+    "aileron": 100.0,
+}
+
+R2D = 180.0 / math.pi
+
+# (field, JSBSim property, scale) of the state record, in array order.
+_STATE_SPEC: tuple[tuple[str, str, float], ...] = (
+    ("time_s", "simulation/sim-time-sec", 1.0),
+    ("p_deg_s", "velocities/p-rad_sec", R2D),
+    ("q_deg_s", "velocities/q-rad_sec", R2D),
+    ("r_deg_s", "velocities/r-rad_sec", R2D),
+    ("alpha_deg", "aero/alpha-deg", 1.0),
+    ("beta_deg", "aero/beta-deg", 1.0),
+    ("phi_deg", "attitude/phi-deg", 1.0),
+    ("theta_deg", "attitude/theta-deg", 1.0),
+    ("psi_deg", "attitude/psi-deg", 1.0),
+    ("nz_g", "accelerations/Nz", 1.0),
+    ("ny_g", "accelerations/Ny", 1.0),
+    ("mach", "velocities/mach", 1.0),
+    ("altitude_ft", "position/h-sl-ft", 1.0),
+    ("altitude_agl_ft", "position/h-agl-ft", 1.0),
+    ("qbar_psf", "aero/qbar-psf", 1.0),
+    ("vt_fps", "velocities/vt-fps", 1.0),
+    ("gamma_deg", "flight-path/gamma-deg", 1.0),
+    ("alphadot_deg_s", "aero/alphadot-deg_sec", 1.0),
+    ("left_stab_deg", "fcs/left-stab-pos-deg", 1.0),
+    ("right_stab_deg", "fcs/right-stab-pos-deg", 1.0),
+    ("rudder_deg", "fcs/rudder-pos-deg", 1.0),
+    ("aileron_deg", "fcs/aileron-pos-deg", 1.0),
+    ("throttle_pla_norm", "propulsion/pla-norm", 1.0),
+    ("thrust_lbf", "forces/fbx-external-lbs", 1.0),
+    ("latitude_deg", "position/lat-geod-deg", 1.0),
+    ("longitude_deg", "position/long-gc-deg", 1.0),
+)
+STATE_FIELDS: tuple[str, ...] = tuple(s[0] for s in _STATE_SPEC)
+"""Names (with units) of the entries of :meth:`F18Plant.state_array`, in order."""
+STATE_INDEX: dict[str, int] = {name: i for i, name in enumerate(STATE_FIELDS)}
+
+_STATE_SCALE = np.array([s[2] for s in _STATE_SPEC])
+
+
+@dataclass(frozen=True, slots=True)
+class PlantState:
+    """A named snapshot of the sensed and truth state (units in the names; body rates are
+    inertial body-axis rates, ``nz_g`` the normal load factor at the CG, +1 in level flight)."""
+
+    time_s: float
+    p_deg_s: float
+    q_deg_s: float
+    r_deg_s: float
+    alpha_deg: float
+    beta_deg: float
+    phi_deg: float
+    theta_deg: float
+    psi_deg: float
+    nz_g: float
+    ny_g: float
+    mach: float
+    altitude_ft: float
+    altitude_agl_ft: float
+    qbar_psf: float
+    vt_fps: float
+    gamma_deg: float
+    alphadot_deg_s: float
+    left_stab_deg: float
+    right_stab_deg: float
+    rudder_deg: float
+    aileron_deg: float
+    throttle_pla_norm: float
+    thrust_lbf: float
+    latitude_deg: float
+    longitude_deg: float
+
+    @classmethod
+    def from_array(cls, x: np.ndarray) -> PlantState:
+        return cls(*(float(v) for v in x))
+
+    def as_dict(self) -> dict[str, float]:
+        return {name: getattr(self, name) for name in STATE_FIELDS}
+
+
+TurbulenceModel = Literal["none", "milspec", "tustin"]
+_TURB_TYPE = {"none": 0, "milspec": 3, "tustin": 4}
+
+
+def new_fdm(dt_s: float = DEFAULT_DT_S) -> jsbsim.FGFDMExec:
+    """A quiet ``FGFDMExec`` with the project's F/A-18 loaded from the package's own folders.
+
+    The step is fixed before the model loads: JSBSim's filters and actuators take their step
+    from the executive when they are built."""
+    previous = os.environ.get("JSBSIM_DEBUG")
+    os.environ["JSBSIM_DEBUG"] = "0"  # silence the start-up banner of the C++ constructor
+    try:
+        fdm = jsbsim.FGFDMExec(str(AIRCRAFT_ROOT))
+    finally:
+        if previous is None:
+            del os.environ["JSBSIM_DEBUG"]
+        else:
+            os.environ["JSBSIM_DEBUG"] = previous
+    fdm.set_debug_level(0)
+    fdm.set_dt(dt_s)
+    if not fdm.load_model_with_paths(AIRCRAFT_NAME, ".", "engine", "systems"):
+        raise RuntimeError(f"JSBSim could not load {AIRCRAFT_ROOT / AIRCRAFT_NAME}")
+    return fdm
+
+
+class F18Plant:
+    """A 6-DOF F/A-18 on JSBSim, stepped at a fixed ``dt_s`` (default 0.0058 s, the paper's).
+
+    Typical use::
+
+        plant = F18Plant()
+        trim = plant.reset(mach=0.6, altitude_ft=10_000)       # trimmed level flight
+        x = plant.step(trim.stabilator_deg, trim.stabilator_deg, 0.0)   # one step
+        plant.set_effectiveness("left_stabilator", 0.7)        # 30% loss, acts next step
+
+    Commands are surface positions (deg) through first-order actuators with position and rate
+    limits, and the throttle (0..1, normalized power-lever angle; 1 = full afterburner).
+    """
+
+    def __init__(self, dt_s: float = DEFAULT_DT_S):
+        if not (0.0 < dt_s <= 0.1) or not math.isfinite(dt_s):
+            raise ValueError(f"dt_s must be in (0, 0.1] s, got {dt_s!r}")
+        self.dt_s = float(dt_s)
+        self.fdm = new_fdm(self.dt_s)
+        pm = self.fdm.get_property_manager()
+
+        def node(name: str):
+            n = pm.get_node(name, False)
+            if n is None:
+                raise RuntimeError(f"JSBSim property {name!r} is missing from the F/A-18 model")
+            return n
+
+        self._node = node
+        self._get = [node(prop).get_double_value for _, prop, _ in _STATE_SPEC]
+        self._set_cmd = tuple(
+            node(f"fcs/{_SURFACE_KEY[s]}-cmd-deg").set_double_value for s in SURFACES[:3]
+        )
+        self._set_throttle = node("fcs/throttle-cmd-norm").set_double_value
+        self._x = np.zeros(len(_STATE_SPEC))
+        self._failures: dict[str, dict[str, float]] = {}
+        self._turbulence: tuple[str, int, float] = ("none", 0, 0.0)
+        self.last_trim = None
+
+    # ------------------------------------------------------------------------------ reset/trim
+    def set_initial_condition(
+        self,
+        *,
+        mach: float,
+        altitude_ft: float,
+        heading_deg: float = 0.0,
+        alpha_deg: float = 0.0,
+        gamma_deg: float = 0.0,
+        stabilator_deg: float = 0.0,
+        rudder_deg: float = 0.0,
+        throttle: float = 0.0,
+        latitude_deg: float = 0.0,
+        longitude_deg: float = 0.0,
+    ) -> None:
+        """Put the aircraft at an initial condition, wings level, zero body rates, surfaces and
+        engines settled at the given commands; time restarts at 0. No trim is done here."""
+        for name, v in (("mach", mach), ("altitude_ft", altitude_ft), ("alpha_deg", alpha_deg)):
+            if not math.isfinite(v):
+                raise ValueError(f"{name} must be finite, got {v!r}")
+        f = self.fdm
+        f.reset_to_initial_conditions(0)
+        ic = {
+            "ic/lat-geod-deg": latitude_deg,
+            "ic/long-gc-deg": longitude_deg,
+            "ic/h-sl-ft": altitude_ft,
+            "ic/mach": mach,
+            "ic/alpha-deg": alpha_deg,
+            "ic/beta-deg": 0.0,
+            "ic/gamma-deg": gamma_deg,
+            "ic/phi-deg": 0.0,
+            "ic/psi-true-deg": heading_deg,
+            "ic/p-rad_sec": 0.0,
+            "ic/q-rad_sec": 0.0,
+            "ic/r-rad_sec": 0.0,
+        }
+        for k, v in ic.items():
+            f[k] = v
+        self._set_cmd[0](stabilator_deg)
+        self._set_cmd[1](stabilator_deg)
+        self._set_cmd[2](rudder_deg)
+        self._set_throttle(throttle)
+        self._apply_failure_properties()
+        self._apply_turbulence()
+        # Trim status makes every actuator and filter start settled at its input.
+        f.set_trim_status(True)
+        f.run_ic()
+        f.set_trim_status(False)
+        self._read()
+
+    def reset(
+        self,
+        mach: float,
+        altitude_ft: float,
+        heading_deg: float = 0.0,
+        *,
+        throttle: float | None = None,
+        latitude_deg: float = 0.0,
+        longitude_deg: float = 0.0,
+    ):
+        """Trim for wings-level, constant-altitude flight and start there (time 0).
+
+        With ``throttle=None`` the throttle is trimmed (steady flight); with a throttle given,
+        the engines start settled at it and only lift and pitching moment are balanced (the
+        aircraft then accelerates or decelerates, as in the paper's fixed-throttle maneuver).
+        Failures set before the reset stay set. Returns the :class:`~nnfc_gym.plant.trim.Trim`."""
+        from nnfc_gym.plant.trim import trim_plant
+
+        trim = trim_plant(
+            self,
+            mach=mach,
+            altitude_ft=altitude_ft,
+            heading_deg=heading_deg,
+            throttle=throttle,
+            latitude_deg=latitude_deg,
+            longitude_deg=longitude_deg,
+        )
+        self.last_trim = trim
+        return trim
+
+    # ------------------------------------------------------------------------------------ step
+    def step(
+        self,
+        left_stab_deg: float,
+        right_stab_deg: float,
+        rudder_deg: float,
+        throttle: float | None = None,
+    ) -> np.ndarray:
+        """Advance one ``dt_s`` with the three surface commands (deg) and, if given, a new
+        throttle command (0..1). Returns a copy of the state array (:data:`STATE_FIELDS`).
+
+        Non-finite commands raise ``ValueError`` before anything is sent to JSBSim."""
+        if not (
+            math.isfinite(left_stab_deg)
+            and math.isfinite(right_stab_deg)
+            and math.isfinite(rudder_deg)
+        ):
+            raise ValueError(
+                "non-finite surface command (deg): "
+                f"left_stab={left_stab_deg!r}, right_stab={right_stab_deg!r}, rudder={rudder_deg!r}"
+            )
+        s = self._set_cmd
+        s[0](left_stab_deg)
+        s[1](right_stab_deg)
+        s[2](rudder_deg)
+        if throttle is not None:
+            if not math.isfinite(throttle):
+                raise ValueError(f"non-finite throttle command: {throttle!r}")
+            self._set_throttle(min(max(throttle, 0.0), 1.0))
+        self.fdm.run()
+        self._read()
+        return self._x.copy()
+
+    def _read(self) -> None:
+        x = self._x
+        x[:] = [g() for g in self._get]
+        x *= _STATE_SCALE
+
+    # ----------------------------------------------------------------------------------- state
+    def state(self) -> PlantState:
+        """The current state as a named record."""
+        return PlantState.from_array(self._x)
+
+    def state_array(self) -> np.ndarray:
+        """The current state as a float64 array ordered as :data:`STATE_FIELDS` (a copy)."""
+        return self._x.copy()
+
+    @property
+    def time_s(self) -> float:
+        return float(self._x[0])
+
+    def __getitem__(self, prop: str) -> float:
+        """Read any JSBSim property (for diagnostics, not the step loop)."""
+        return self.fdm[prop]
+
+    # -------------------------------------------------------------------------------- failures
+    def set_effectiveness(self, surface: str, multiplier: float) -> None:
+        """Scale a surface's aerodynamic effect (1 = healthy, 0.7 = 30% loss). Acts next step."""
+        key = self._surface(surface)
+        if not (math.isfinite(multiplier) and 0.0 <= multiplier <= 2.0):
+            raise ValueError(f"effectiveness of {surface} must be in [0, 2], got {multiplier!r}")
+        self._failures.setdefault(surface, {})["effectiveness"] = float(multiplier)
+        self.fdm[f"failures/{key}-effectiveness"] = float(multiplier)
+
+    def set_stuck(self, surface: str, position_deg: float | None = None) -> None:
+        """Hold a surface at ``position_deg`` (default: where it is now). Acts next step."""
+        key = self._surface(surface)
+        if position_deg is None:
+            position_deg = self.fdm[f"fcs/{key}-pos-deg"]
+        if not math.isfinite(position_deg):
+            raise ValueError(f"stuck position of {surface} must be finite, got {position_deg!r}")
+        self._failures.setdefault(surface, {})["stuck_deg"] = float(position_deg)
+        self.fdm[f"failures/{key}-stuck-deg"] = float(position_deg)
+        self.fdm[f"failures/{key}-stuck"] = 1.0
+
+    def clear_failures(self) -> None:
+        """Restore every surface to healthy."""
+        self._failures.clear()
+        self._apply_failure_properties()
+
+    @property
+    def failures(self) -> dict[str, dict[str, float]]:
+        """Active failures: {surface: {"effectiveness": m} and/or {"stuck_deg": deg}}."""
+        return {k: dict(v) for k, v in self._failures.items()}
+
+    def _apply_failure_properties(self) -> None:
+        f = self.fdm
+        for s in SURFACES:
+            key = _SURFACE_KEY[s]
+            fail = self._failures.get(s, {})
+            f[f"failures/{key}-effectiveness"] = fail.get("effectiveness", 1.0)
+            stuck = "stuck_deg" in fail
+            f[f"failures/{key}-stuck"] = 1.0 if stuck else 0.0
+            f[f"failures/{key}-stuck-deg"] = fail.get("stuck_deg", 0.0)
+
+    @staticmethod
+    def _surface(surface: str) -> str:
+        try:
+            return _SURFACE_KEY[surface]
+        except KeyError:
+            raise ValueError(f"unknown surface {surface!r}; expected one of {SURFACES}") from None
+
+    # ------------------------------------------------------------------------------ turbulence
+    def set_turbulence(
+        self,
+        model: TurbulenceModel = "none",
+        severity: int = 0,
+        wind_speed_20ft_kt: float = 0.0,
+        seed: int | None = None,
+    ) -> None:
+        """Use JSBSim's own turbulence: ``milspec`` (Dryden, MIL-F-8785C) or ``tustin``, with
+        the probability-of-exceedance ``severity`` index (0..7) and the wind at 20 ft (knots).
+        ``seed`` sets JSBSim's random seed (for repeatable runs). Kept across resets."""
+        if model not in _TURB_TYPE:
+            raise ValueError(f"unknown turbulence model {model!r}; expected {tuple(_TURB_TYPE)}")
+        if not 0 <= int(severity) <= 7:
+            raise ValueError(f"turbulence severity must be 0..7, got {severity!r}")
+        self._turbulence = (model, int(severity), float(wind_speed_20ft_kt))
+        if seed is not None:
+            self.fdm["simulation/randomseed"] = float(seed)
+        self._apply_turbulence()
+
+    def _apply_turbulence(self) -> None:
+        model, severity, wind_kt = self._turbulence
+        f = self.fdm
+        f["atmosphere/turb-type"] = _TURB_TYPE[model]
+        f["atmosphere/turbulence/milspec/severity"] = severity
+        f["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = wind_kt * 1.6878098571
+
+
+def surface_travel_deg(surfaces: Sequence[str] = SURFACES[:3]) -> np.ndarray:
+    """(n, 2) array of [min, max] travel (deg) of the given surfaces."""
+    return np.array([SURFACE_LIMITS_DEG[s] for s in surfaces])

@@ -1,0 +1,1076 @@
+"""Scenario schema: frozen dataclasses, TOML validation, and the runtime objects the env uses.
+
+A scenario says *what to fly*: the initial condition, the pilot's command timeline, failures,
+turbulence, sensor noise and the envelope whose exit ends the episode. Scenarios are TOML files;
+`from_dict` validates a parsed file and every error names the file and the dotted field, e.g.::
+
+    ScenarioError: high-g-turn.toml: field 'initial.mach': expected a number or [low, high],
+    got 'fast'
+
+(one line in practice).
+
+Units are in the field names: ``_deg`` degrees, ``_deg_s`` deg/s, ``_g`` g (body normal load
+factor, positive pulling up), ``_ft`` feet, ``_kt`` knots, ``_s`` seconds. Mach is dimensionless.
+"number or [low, high]" means a fixed value or a uniform draw in [low, high) made once per episode
+by `Scenario.sample`.
+
+Top level
+---------
+=================  ==============  ======  ========  ==============================================
+field              type            unit    default   notes
+=================  ==============  ======  ========  ==============================================
+id                 string          -       stem      file stem; must equal it for shipped files; no
+                                                     "/" (reserved for grid members)
+description        string          -       required  one line
+duration_s         number          s       required  > 0
+dt_s               number          s       0.0058    in (0, 0.1]; 0.0058 is the paper's step
+throttle           number          -       1.0       0 (idle) .. 1 (full afterburner), held fixed
+initial            table           -       required  (optional in a grid file) see [initial]
+commands           array of tables -       -         the command timeline; exactly one of
+random_commands    table           -       -         ``commands`` / ``random_commands`` is required
+failures           array of tables -       none      see [[failures]]
+turbulence         table           -       none      see [turbulence]; absent = still air
+sensor_noise       table           -       none      see [sensor_noise]; absent = no noise
+limits             table           -       below     see [limits]
+grid               table           -       none      see [grid]; makes this a grid scenario
+=================  ==============  ======  ========  ==============================================
+
+[initial]
+---------
+===========  ==================  ====  =======  ==========================================
+mach         number or [lo, hi]  -     req.     0.1 .. 2.0
+altitude_ft  number or [lo, hi]  ft    req.     0 .. 60000, above limits.altitude_floor_ft
+heading_deg  number or [lo, hi]  deg   0        -360 .. 360, true heading
+===========  ==================  ====  =======  ==========================================
+
+Initial Mach and altitude must lie inside [limits] or the episode would end at once.
+
+[[commands]] (segments flown in order)
+--------------------------------------
+==============  ===========  =====  =======  ================================================
+p_deg_s         number       deg/s  0        roll-rate command, -400 .. 400
+nz_g            number       g      1        normal-acceleration command, -10 .. 15
+end_when        condition    -      none     the segment ends when the condition holds
+end_time_s      number       s      none     the segment ends at this absolute scenario time
+p_jitter_deg_s  number       deg/s  0        >= 0; p += uniform(-j, +j), drawn once per episode
+nz_jitter_g     number       g      0        >= 0; nz += uniform(-j, +j), drawn once per episode
+==============  ===========  =====  =======  ================================================
+
+A segment with both ends ends at whichever comes first. Every segment but the last must have an
+end, and the last must have none (it holds to the end of the scenario), so the timeline is never
+ambiguous. ``end_time_s`` values must increase from segment to segment. The beta command is
+always 0 deg.
+
+Condition strings are ``<signal> <op> <number>`` or ``abs(<signal>) <op> <number>`` with ``op`` in
+``>= <= > <``; signals: time_s, phi_deg, theta_deg, psi_deg, alpha_deg, beta_deg, p_deg_s,
+q_deg_s, r_deg_s, nz_g, mach, altitude_ft. They are parsed at load time into `Condition`; nothing
+is ever passed to ``eval``.
+
+[random_commands] (instead of [[commands]]: an RL training distribution)
+------------------------------------------------------------------------
+==================  ==================  =====  =======  =======================================
+segment_s           number or [lo, hi]  s      req.     each segment's length; lo >= dt_s
+p_deg_s             number or [lo, hi]  deg/s  req.     -400 .. 400
+nz_g                number or [lo, hi]  g      req.     -10 .. 15
+p_zero_probability  number              -      0        0 .. 1: chance a segment has p = 0
+nz_one_probability  number              -      0        0 .. 1: chance a segment has nz = 1
+==================  ==================  =====  =======  =======================================
+
+Segments are drawn one after another until they cover ``duration_s``.
+
+[[failures]]
+------------
+============  ======  ===  ========  =========================================================
+surface       string  -    req.      left_stabilator | right_stabilator | rudder
+kind          string  -    req.      effectiveness | stuck
+value         number  -    req./no   effectiveness only: 0 .. 2 multiplier (0.7 = 30 % loss)
+position_deg  number  deg  onset     stuck only: -30 .. 30, omitted = where it is at onset
+onset_s       number  s    0         >= 0, scenario time the failure starts; unannounced
+============  ======  ===  ========  =========================================================
+
+[turbulence] (JSBSim's own models)
+----------------------------------
+==================  ======  ===  ========  ====================================================
+model               string  -    milspec   milspec | tustin -> JSBSim atmosphere/turb-type 3 | 4
+                                           (both Dryden spectra, MIL-F-8785C parameters)
+severity            string  -    moderate  light | moderate | severe: MIL-F-8785C probability-
+                                           of-exceedance curves 1e-2, 1e-3, 1e-5, which are
+                                           JSBSim's atmosphere/turbulence/milspec/severity
+                                           index 3, 4, 6 (used above 2000 ft)
+wind_speed_20ft_kt  number  kt   by sev.   0 .. 100, wind at 20 ft (used below 2000 ft);
+                                           default is MIL-F-8785C's 15 / 30 / 45 kt for light
+                                           / moderate / severe
+==================  ======  ===  ========  ====================================================
+
+[sensor_noise]
+--------------
+Gaussian white-noise standard deviation added to each observed signal, in the signal's unit,
+each >= 0, default 0: p_deg_s, q_deg_s, r_deg_s, alpha_deg, beta_deg, nz_g, phi_deg, theta_deg.
+
+[limits] (the envelope; leaving it ends the episode)
+----------------------------------------------------
+=================  ==========  ===  ==============
+alpha_deg          [lo, hi]    deg  [-15.0, 40.0]
+beta_deg           [lo, hi]    deg  [-20.0, 20.0]
+nz_g               [lo, hi]    g    [-4.0, 10.0]
+mach               [lo, hi]    -    [0.15, 1.6]
+altitude_floor_ft  number      ft   500.0
+=================  ==========  ===  ==============
+
+[grid]
+------
+``members`` is a non-empty array of inline tables with [initial]'s fields; each member is the
+scenario with [initial] overridden by the member's fields. A member's Mach and altitude must be
+numbers; its id is ``<grid-id>/m<mach>-h<altitude_ft>`` with Mach written with as many decimals as
+needed (at least one) and altitude as an integer, e.g. ``high-g-turn-grid/m0.5-h10000``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "DEFAULT_DT_S",
+    "FAILURE_KINDS",
+    "NOISE_SIGNALS",
+    "SIGNALS",
+    "SURFACES",
+    "CommandSchedule",
+    "CommandSegment",
+    "Condition",
+    "Episode",
+    "Failure",
+    "Initial",
+    "Limits",
+    "RandomCommands",
+    "Range",
+    "Scenario",
+    "ScenarioError",
+    "SensorNoise",
+    "Turbulence",
+    "from_dict",
+    "member_id",
+    "parse_condition",
+]
+
+DEFAULT_DT_S = 0.0058
+"""The paper's integration step, s."""
+
+SIGNALS: tuple[str, ...] = (
+    "time_s",
+    "phi_deg",
+    "theta_deg",
+    "psi_deg",
+    "alpha_deg",
+    "beta_deg",
+    "p_deg_s",
+    "q_deg_s",
+    "r_deg_s",
+    "nz_g",
+    "mach",
+    "altitude_ft",
+)
+"""Signals a condition may test (units in the names)."""
+
+NOISE_SIGNALS: tuple[str, ...] = (
+    "p_deg_s",
+    "q_deg_s",
+    "r_deg_s",
+    "alpha_deg",
+    "beta_deg",
+    "nz_g",
+    "phi_deg",
+    "theta_deg",
+)
+"""Observed signals that [sensor_noise] may corrupt."""
+
+SURFACES: tuple[str, ...] = ("left_stabilator", "right_stabilator", "rudder")
+FAILURE_KINDS: tuple[str, ...] = ("effectiveness", "stuck")
+TURBULENCE_MODELS: dict[str, int] = {"milspec": 3, "tustin": 4}
+"""Model name -> JSBSim ``atmosphere/turb-type``."""
+SEVERITY_INDEX: dict[str, int] = {"light": 3, "moderate": 4, "severe": 6}
+"""Severity -> JSBSim ``atmosphere/turbulence/milspec/severity`` (POE 1e-2, 1e-3, 1e-5)."""
+SEVERITY_WIND_20FT_KT: dict[str, float] = {"light": 15.0, "moderate": 30.0, "severe": 45.0}
+"""MIL-F-8785C low-altitude wind speed at 20 ft per severity, kt (the default)."""
+
+_KT_TO_FPS = 1852.0 / 0.3048 / 3600.0
+_TIME_EPS_S = 1e-9
+
+
+class ScenarioError(ValueError):
+    """A scenario file or id is invalid. ``file`` and ``field`` say where (either may be None)."""
+
+    def __init__(self, message: str, *, file: str | None = None, field: str | None = None):
+        self.file = file
+        self.field = field
+        self.reason = message
+        parts = []
+        if file:
+            parts.append(file)
+        if field:
+            parts.append(f"field '{field}'")
+        parts.append(message)
+        super().__init__(": ".join(parts))
+
+
+# --------------------------------------------------------------------------------------------
+# Schema dataclasses
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class Range:
+    """A closed interval [low, high]; drawn uniformly, or fixed when low == high."""
+
+    low: float
+    high: float
+
+    @property
+    def is_fixed(self) -> bool:
+        """True when low == high (no draw is made)."""
+        return self.low == self.high
+
+    def draw(self, rng: np.random.Generator) -> float:
+        """A uniform draw in [low, high) from ``rng``; ``low`` without drawing if fixed."""
+        if self.low == self.high:
+            return self.low
+        return float(rng.uniform(self.low, self.high))
+
+    @classmethod
+    def fixed(cls, value: float) -> Range:
+        """The degenerate range [value, value]."""
+        return cls(float(value), float(value))
+
+
+_OPS = (">=", "<=", ">", "<")
+
+
+@dataclass(frozen=True, slots=True)
+class Condition:
+    """``[abs(]signal[)] op threshold``, e.g. ``phi_deg >= 80``; threshold in the signal's unit."""
+
+    signal: str
+    op: str
+    threshold: float
+    use_abs: bool = False
+
+    def __post_init__(self) -> None:
+        if self.signal not in SIGNALS:
+            raise ValueError(f"unknown signal {self.signal!r}")
+        if self.op not in _OPS:
+            raise ValueError(f"unknown operator {self.op!r}")
+
+    def check(self, value: float) -> bool:
+        """Whether the condition holds for this value of its signal."""
+        if self.use_abs:
+            value = abs(value)
+        op = self.op
+        if op == ">=":
+            return value >= self.threshold
+        if op == "<=":
+            return value <= self.threshold
+        if op == ">":
+            return value > self.threshold
+        return value < self.threshold
+
+    def holds(self, signals: Mapping[str, float]) -> bool:
+        """Whether the condition holds; ``signals`` must contain ``self.signal``."""
+        return self.check(signals[self.signal])
+
+    def __str__(self) -> str:
+        name = f"abs({self.signal})" if self.use_abs else self.signal
+        return f"{name} {self.op} {self.threshold:g}"
+
+
+@dataclass(frozen=True, slots=True)
+class CommandSegment:
+    """One segment of the command timeline: roll rate (deg/s) and normal load (g) commands."""
+
+    p_deg_s: float = 0.0
+    nz_g: float = 1.0
+    end_when: Condition | None = None
+    end_time_s: float | None = None
+    p_jitter_deg_s: float = 0.0
+    nz_jitter_g: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class RandomCommands:
+    """A distribution of command timelines: segment length (s), p (deg/s) and nz (g) ranges."""
+
+    segment_s: Range
+    p_deg_s: Range
+    nz_g: Range
+    p_zero_probability: float = 0.0
+    nz_one_probability: float = 0.0
+
+    def draw(self, rng: np.random.Generator, duration_s: float) -> tuple[CommandSegment, ...]:
+        """Segments covering ``duration_s``, ending at absolute times; the last holds."""
+        segments: list[CommandSegment] = []
+        t = 0.0
+        while t < duration_s:
+            t += self.segment_s.draw(rng)
+            p = 0.0 if rng.random() < self.p_zero_probability else self.p_deg_s.draw(rng)
+            nz = 1.0 if rng.random() < self.nz_one_probability else self.nz_g.draw(rng)
+            segments.append(CommandSegment(p_deg_s=p, nz_g=nz, end_time_s=t))
+        segments[-1] = replace(segments[-1], end_time_s=None)
+        return tuple(segments)
+
+
+@dataclass(frozen=True, slots=True)
+class Initial:
+    """Initial condition: Mach (-), altitude (ft), true heading (deg); fixed or ranges."""
+
+    mach: Range
+    altitude_ft: Range
+    heading_deg: Range = Range(0.0, 0.0)
+
+
+@dataclass(frozen=True, slots=True)
+class Failure:
+    """A control-surface failure, unannounced to the controller, starting at ``onset_s`` (s).
+
+    ``kind == "effectiveness"``: ``value`` multiplies the surface's effect (0.7 = 30 % loss).
+    ``kind == "stuck"``: the surface holds ``position_deg`` (deg), or, if None, the position it
+    has at onset; ``value`` is None.
+    """
+
+    surface: str
+    kind: str
+    value: float | None = None
+    onset_s: float = 0.0
+    position_deg: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Turbulence:
+    """JSBSim turbulence: model, MIL-F-8785C severity, wind at 20 ft (kt)."""
+
+    model: str = "milspec"
+    severity: str = "moderate"
+    wind_speed_20ft_kt: float = SEVERITY_WIND_20FT_KT["moderate"]
+
+    @property
+    def turb_type(self) -> int:
+        """JSBSim ``atmosphere/turb-type``: 3 milspec, 4 tustin."""
+        return TURBULENCE_MODELS[self.model]
+
+    @property
+    def severity_index(self) -> int:
+        """JSBSim ``atmosphere/turbulence/milspec/severity``: light 3, moderate 4, severe 6."""
+        return SEVERITY_INDEX[self.severity]
+
+    @property
+    def wind_speed_20ft_fps(self) -> float:
+        """Wind at 20 ft in ft/s (JSBSim's unit)."""
+        return self.wind_speed_20ft_kt * _KT_TO_FPS
+
+    def jsbsim_properties(self) -> dict[str, float]:
+        """The JSBSim properties to set (the plant should also set ``simulation/randomseed``)."""
+        return {
+            "atmosphere/turb-type": float(self.turb_type),
+            "atmosphere/turbulence/milspec/severity": float(self.severity_index),
+            "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps": self.wind_speed_20ft_fps,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class SensorNoise:
+    """Gaussian white-noise standard deviation per observed signal, in the signal's unit."""
+
+    p_deg_s: float = 0.0
+    q_deg_s: float = 0.0
+    r_deg_s: float = 0.0
+    alpha_deg: float = 0.0
+    beta_deg: float = 0.0
+    nz_g: float = 0.0
+    phi_deg: float = 0.0
+    theta_deg: float = 0.0
+
+    def as_dict(self) -> dict[str, float]:
+        """Signal name -> standard deviation, for every signal in `NOISE_SIGNALS`."""
+        return {name: getattr(self, name) for name in NOISE_SIGNALS}
+
+
+@dataclass(frozen=True, slots=True)
+class Limits:
+    """The flight envelope; leaving it ends the episode. Ranges are (low, high)."""
+
+    alpha_deg: tuple[float, float] = (-15.0, 40.0)
+    beta_deg: tuple[float, float] = (-20.0, 20.0)
+    nz_g: tuple[float, float] = (-4.0, 10.0)
+    mach: tuple[float, float] = (0.15, 1.6)
+    altitude_floor_ft: float = 500.0
+
+    def violated(self, signals: Mapping[str, float]) -> str | None:
+        """The first limit ``signals`` break (its field name), or None if inside.
+
+        Needs alpha_deg, beta_deg, nz_g, mach and altitude_ft.
+        """
+        for name in ("alpha_deg", "beta_deg", "nz_g", "mach"):
+            low, high = getattr(self, name)
+            value = signals[name]
+            if not low <= value <= high:
+                return name
+        if signals["altitude_ft"] < self.altitude_floor_ft:
+            return "altitude_floor_ft"
+        return None
+
+
+class CommandSchedule:
+    """The pilot's command timeline for one episode; cheap to call every step.
+
+    ``update(time_s, signals)`` first ends the current segment (and any following ones) whose
+    end holds for ``time_s`` and ``signals``, then returns the current segment's commands, so a
+    switch takes effect in the same call. ``end_time_s`` is compared with a 1e-9 s tolerance.
+    ``time_s`` conditions use the ``time_s`` argument, not ``signals``.
+    """
+
+    __slots__ = ("_commands", "_ends", "_last", "segment_index", "segment_start_s", "segments")
+
+    def __init__(self, segments: Sequence[CommandSegment]):
+        if not segments:
+            raise ValueError("a CommandSchedule needs at least one segment")
+        self.segments: tuple[CommandSegment, ...] = tuple(segments)
+        self._commands = tuple((float(s.p_deg_s), float(s.nz_g)) for s in self.segments)
+        self._ends = tuple(
+            (None if s.end_time_s is None else s.end_time_s - _TIME_EPS_S, s.end_when)
+            for s in self.segments
+        )
+        self._last = len(self.segments) - 1
+        self.segment_index = 0
+        self.segment_start_s = 0.0
+
+    @property
+    def required_signals(self) -> frozenset[str]:
+        """Signals ``update`` reads from its ``signals`` mapping."""
+        return frozenset(
+            s.end_when.signal
+            for s in self.segments
+            if s.end_when is not None and s.end_when.signal != "time_s"
+        )
+
+    def reset(self) -> None:
+        """Back to the first segment at time 0."""
+        self.segment_index = 0
+        self.segment_start_s = 0.0
+
+    def update(self, time_s: float, signals: Mapping[str, float]) -> tuple[float, float, float]:
+        """Advance past ended segments; return (p_cmd_deg_s, nz_cmd_g, beta_cmd_deg)."""
+        i = self.segment_index
+        while i < self._last:
+            end_t, cond = self._ends[i]
+            if end_t is not None and time_s >= end_t:
+                pass
+            elif cond is not None and cond.check(
+                time_s if cond.signal == "time_s" else signals[cond.signal]
+            ):
+                pass
+            else:
+                break
+            i += 1
+            self.segment_start_s = time_s
+        self.segment_index = i
+        p, nz = self._commands[i]
+        return p, nz, 0.0
+
+    def copy(self) -> CommandSchedule:
+        """An independent schedule with the same segments and state."""
+        new = CommandSchedule.__new__(CommandSchedule)
+        new.segments = self.segments
+        new._commands = self._commands
+        new._ends = self._ends
+        new._last = self._last
+        new.segment_index = self.segment_index
+        new.segment_start_s = self.segment_start_s
+        return new
+
+    def __repr__(self) -> str:
+        return (
+            f"CommandSchedule({len(self.segments)} segments, index={self.segment_index}, "
+            f"start={self.segment_start_s:g} s)"
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class Episode:
+    """One concrete draw of a scenario: everything the env needs to run one episode.
+
+    Units: altitude ft, heading deg, durations s. ``segments`` are the concrete command segments
+    (jitter applied); ``commands`` is a fresh `CommandSchedule` over them (not compared: equality
+    is on ``segments``). ``plant_seed`` seeds the plant's own random processes (JSBSim
+    ``simulation/randomseed`` for turbulence); None when the scenario has no turbulence.
+    """
+
+    scenario_id: str
+    mach: float
+    altitude_ft: float
+    heading_deg: float
+    throttle: float
+    duration_s: float
+    dt_s: float
+    segments: tuple[CommandSegment, ...]
+    failures: tuple[Failure, ...]
+    turbulence: Turbulence | None
+    sensor_noise: SensorNoise | None
+    limits: Limits
+    plant_seed: int | None
+    commands: CommandSchedule = field(compare=False, hash=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Scenario:
+    """A validated scenario (or a grid of them). Build with `from_dict` or ``scenarios.load``.
+
+    Exactly one of ``commands`` / ``random_commands`` is set. A grid has non-empty ``members``
+    (each a plain Scenario with ``grid_id`` set); its ``initial`` is the bounding range of its
+    members and it cannot be sampled. ``source`` is the file it came from ('' if none).
+    """
+
+    id: str
+    description: str
+    initial: Initial
+    duration_s: float
+    dt_s: float = DEFAULT_DT_S
+    throttle: float = 1.0
+    commands: tuple[CommandSegment, ...] = ()
+    random_commands: RandomCommands | None = None
+    failures: tuple[Failure, ...] = ()
+    turbulence: Turbulence | None = None
+    sensor_noise: SensorNoise | None = None
+    limits: Limits = field(default_factory=Limits)
+    members: tuple[Scenario, ...] = ()
+    grid_id: str | None = None
+    source: str = ""
+
+    @property
+    def is_grid(self) -> bool:
+        """True for a grid scenario (use its ``members``)."""
+        return bool(self.members)
+
+    @property
+    def is_random(self) -> bool:
+        """True if `sample` draws anything (ranges, jitter, random commands or turbulence)."""
+        init = self.initial
+        return (
+            self.random_commands is not None
+            or self.turbulence is not None
+            or not (init.mach.is_fixed and init.altitude_ft.is_fixed and init.heading_deg.is_fixed)
+            or any(s.p_jitter_deg_s > 0 or s.nz_jitter_g > 0 for s in self.commands)
+        )
+
+    def sample(self, rng: np.random.Generator) -> Episode:
+        """Draw one `Episode`, using only ``rng`` (same generator state -> equal Episode).
+
+        Draw order: Mach, altitude, heading (each only if a range), per-segment jitter (only if
+        non-zero) or the random command sequence, then the plant seed (only with turbulence).
+        """
+        if self.members:
+            raise ScenarioError(
+                f"scenario '{self.id}' is a grid of {len(self.members)}: sample one of its "
+                "members (scenarios.expand or load '<grid-id>/<member>')",
+                file=self.source or None,
+            )
+        init = self.initial
+        mach = init.mach.draw(rng)
+        altitude_ft = init.altitude_ft.draw(rng)
+        heading_deg = init.heading_deg.draw(rng)
+        if self.random_commands is not None:
+            segments = self.random_commands.draw(rng, self.duration_s)
+        else:
+            segments = tuple(_jittered(s, rng) for s in self.commands)
+        plant_seed = None
+        if self.turbulence is not None:
+            plant_seed = int(rng.integers(0, 2**31 - 1))
+        return Episode(
+            scenario_id=self.id,
+            mach=mach,
+            altitude_ft=altitude_ft,
+            heading_deg=heading_deg,
+            throttle=self.throttle,
+            duration_s=self.duration_s,
+            dt_s=self.dt_s,
+            segments=segments,
+            failures=self.failures,
+            turbulence=self.turbulence,
+            sensor_noise=self.sensor_noise,
+            limits=self.limits,
+            plant_seed=plant_seed,
+            commands=CommandSchedule(segments),
+        )
+
+
+def _jittered(seg: CommandSegment, rng: np.random.Generator) -> CommandSegment:
+    if seg.p_jitter_deg_s == 0.0 and seg.nz_jitter_g == 0.0:
+        return seg
+    p = seg.p_deg_s
+    nz = seg.nz_g
+    if seg.p_jitter_deg_s > 0.0:
+        p += float(rng.uniform(-seg.p_jitter_deg_s, seg.p_jitter_deg_s))
+    if seg.nz_jitter_g > 0.0:
+        nz += float(rng.uniform(-seg.nz_jitter_g, seg.nz_jitter_g))
+    return replace(seg, p_deg_s=p, nz_g=nz, p_jitter_deg_s=0.0, nz_jitter_g=0.0)
+
+
+def member_id(grid_id: str, mach: float, altitude_ft: float) -> str:
+    """``<grid_id>/m<mach>-h<altitude_ft>``: shortest Mach with >= 1 decimal, integer ft."""
+    return f"{grid_id}/m{float(mach)!r}-h{round(altitude_ft)}"
+
+
+# --------------------------------------------------------------------------------------------
+# Conditions
+# --------------------------------------------------------------------------------------------
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_CONDITION_RE = re.compile(
+    rf"^\s*(?:abs\(\s*(?P<abs>\w+)\s*\)|(?P<plain>\w+))\s*(?P<op>>=|<=|>|<)\s*(?P<num>{_NUMBER})\s*$"
+)
+
+
+def parse_condition(text: str) -> Condition:
+    """Parse ``<signal> <op> <number>`` or ``abs(<signal>) <op> <number>``; ValueError if bad."""
+    match = _CONDITION_RE.match(text)
+    if match is None:
+        raise ValueError(
+            f"malformed condition {text!r}: expected '<signal> <op> <number>' or "
+            "'abs(<signal>) <op> <number>' with op one of >= <= > <"
+        )
+    signal = match["abs"] or match["plain"]
+    if signal not in SIGNALS:
+        raise ValueError(
+            f"unknown signal {signal!r} in condition {text!r}{_suggest(signal, SIGNALS)}; "
+            f"signals: {', '.join(SIGNALS)}"
+        )
+    return Condition(signal, match["op"], float(match["num"]), use_abs=match["abs"] is not None)
+
+
+# --------------------------------------------------------------------------------------------
+# Validation
+# --------------------------------------------------------------------------------------------
+
+
+def _suggest(word: str, choices: Sequence[str]) -> str:
+    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, dict):
+        return "a table"
+    return repr(value)
+
+
+def _join(prefix: str, name: str) -> str:
+    return f"{prefix}.{name}" if prefix else name
+
+
+class _Checker:
+    """Validates values of one file, naming the file and dotted field in every error."""
+
+    def __init__(self, file: str):
+        self.file = file
+
+    def error(self, field_: str | None, message: str) -> ScenarioError:
+        return ScenarioError(message, file=self.file, field=field_)
+
+    def table(self, value: Any, where: str, allowed: Sequence[str]) -> Mapping[str, Any]:
+        if not isinstance(value, Mapping):
+            raise self.error(where or None, f"expected a table, got {_show(value)}")
+        for key in value:
+            if key not in allowed:
+                raise self.error(
+                    _join(where, key),
+                    f"unknown field{_suggest(key, allowed)}; allowed fields: {', '.join(allowed)}",
+                )
+        return value
+
+    def require(self, table: Mapping[str, Any], where: str, key: str) -> Any:
+        if key not in table:
+            raise self.error(_join(where, key), "missing required field")
+        return table[key]
+
+    def number(
+        self,
+        value: Any,
+        where: str,
+        low: float = -math.inf,
+        high: float = math.inf,
+        *,
+        low_open: bool = False,
+    ) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.error(where, f"expected a number, got {_show(value)}")
+        x = float(value)
+        too_low = x <= low if low_open else x < low
+        if math.isnan(x) or too_low or x > high:
+            left = "(" if low_open else "["
+            raise self.error(where, f"expected a number in {left}{low:g}, {high:g}], got {x:g}")
+        return x
+
+    def pair(self, value: Any, where: str, low: float, high: float) -> tuple[float, float]:
+        if not (isinstance(value, list) and len(value) == 2):
+            raise self.error(where, f"expected [low, high], got {_show(value)}")
+        lo = self.number(value[0], f"{where}[0]", low, high)
+        hi = self.number(value[1], f"{where}[1]", low, high)
+        if lo > hi:
+            raise self.error(where, f"range low {lo:g} > high {hi:g}")
+        return lo, hi
+
+    def number_or_range(self, value: Any, where: str, low: float, high: float) -> Range:
+        if isinstance(value, list):
+            return Range(*self.pair(value, where, low, high))
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.error(where, f"expected a number or [low, high], got {_show(value)}")
+        return Range.fixed(self.number(value, where, low, high))
+
+    def string(self, value: Any, where: str) -> str:
+        if not isinstance(value, str):
+            raise self.error(where, f"expected a string, got {_show(value)}")
+        return value
+
+    def choice(self, value: Any, where: str, choices: Sequence[str]) -> str:
+        s = self.string(value, where)
+        if s not in choices:
+            raise self.error(
+                where,
+                f"unknown value {s!r}{_suggest(s, choices)}; expected one of: "
+                + " | ".join(choices),
+            )
+        return s
+
+    def array_of_tables(self, value: Any, where: str) -> list[Mapping[str, Any]]:
+        if isinstance(value, Mapping):
+            raise self.error(where, f"expected an array of tables ([[{where}]]), got a table")
+        if not isinstance(value, list) or not all(isinstance(v, Mapping) for v in value):
+            raise self.error(
+                where, f"expected an array of tables ([[{where}]]), got {_show(value)}"
+            )
+        return value
+
+
+_TOP = (
+    "id",
+    "description",
+    "duration_s",
+    "dt_s",
+    "throttle",
+    "initial",
+    "commands",
+    "random_commands",
+    "failures",
+    "turbulence",
+    "sensor_noise",
+    "limits",
+    "grid",
+)
+_INITIAL = ("mach", "altitude_ft", "heading_deg")
+_SEGMENT = ("p_deg_s", "nz_g", "end_when", "end_time_s", "p_jitter_deg_s", "nz_jitter_g")
+_RANDOM = ("segment_s", "p_deg_s", "nz_g", "p_zero_probability", "nz_one_probability")
+_FAILURE = ("surface", "kind", "value", "position_deg", "onset_s")
+_TURBULENCE = ("model", "severity", "wind_speed_20ft_kt")
+_LIMITS = ("alpha_deg", "beta_deg", "nz_g", "mach", "altitude_floor_ft")
+
+_MACH = (0.1, 2.0)
+_ALTITUDE_FT = (0.0, 60000.0)
+_HEADING_DEG = (-360.0, 360.0)
+_P_DEG_S = (-400.0, 400.0)
+_NZ_G = (-10.0, 15.0)
+_ID_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+def from_dict(
+    data: Mapping[str, Any],
+    *,
+    file: str = "<dict>",
+    default_id: str | None = None,
+    source: str = "",
+) -> Scenario:
+    """Validate a parsed scenario (a TOML document as a dict) and build the `Scenario`.
+
+    ``file`` names the input in errors; ``default_id`` is used when ``id`` is absent (the loader
+    passes the file stem). Raises `ScenarioError` naming ``file`` and the dotted field.
+    """
+    c = _Checker(file)
+    top = c.table(data, "", _TOP)
+
+    if "id" in top:
+        sid = c.string(top["id"], "id")
+    elif default_id is not None:
+        sid = default_id
+    else:
+        raise c.error("id", "missing required field")
+    if not _ID_RE.match(sid):
+        raise c.error("id", f"expected letters, digits, '_', '.', '-' (no '/'), got {sid!r}")
+
+    description = c.string(c.require(top, "", "description"), "description").strip()
+    if not description or "\n" in description:
+        raise c.error("description", "expected one non-empty line")
+    duration_s = c.number(c.require(top, "", "duration_s"), "duration_s", 0.0, low_open=True)
+    dt_s = c.number(top.get("dt_s", DEFAULT_DT_S), "dt_s", 0.0, 0.1, low_open=True)
+    if dt_s > duration_s:
+        raise c.error("dt_s", f"step {dt_s:g} s is longer than duration_s {duration_s:g} s")
+    throttle = c.number(top.get("throttle", 1.0), "throttle", 0.0, 1.0)
+
+    limits = _limits(c, top.get("limits", {}))
+
+    is_grid = "grid" in top
+    initial_raw = top.get("initial") if is_grid else c.require(top, "", "initial")
+    initial = None
+    if initial_raw is not None:
+        c.table(initial_raw, "initial", _INITIAL)
+        if not is_grid:
+            initial = _initial(c, initial_raw, "initial", limits)
+        else:  # members complete it; check what is there now so errors name [initial]
+            bounds = {"mach": _MACH, "altitude_ft": _ALTITUDE_FT, "heading_deg": _HEADING_DEG}
+            for key, value in initial_raw.items():
+                c.number_or_range(value, f"initial.{key}", *bounds[key])
+
+    has_cmds, has_random = "commands" in top, "random_commands" in top
+    if has_cmds and has_random:
+        raise c.error("random_commands", "give either [[commands]] or [random_commands], not both")
+    commands: tuple[CommandSegment, ...] = ()
+    random_commands = None
+    if has_random:
+        random_commands = _random_commands(c, top["random_commands"], dt_s)
+    elif has_cmds:
+        commands = _commands(c, top["commands"])
+    else:
+        raise c.error("commands", "missing required field (or give [random_commands])")
+
+    failures = tuple(
+        _failure(c, f, f"failures[{i}]")
+        for i, f in enumerate(c.array_of_tables(top.get("failures", []), "failures"))
+    )
+    turbulence = _turbulence(c, top["turbulence"]) if "turbulence" in top else None
+    sensor_noise = _sensor_noise(c, top["sensor_noise"]) if "sensor_noise" in top else None
+
+    base = Scenario(
+        id=sid,
+        description=description,
+        initial=initial or Initial(Range.fixed(0.0), Range.fixed(0.0)),
+        duration_s=duration_s,
+        dt_s=dt_s,
+        throttle=throttle,
+        commands=commands,
+        random_commands=random_commands,
+        failures=failures,
+        turbulence=turbulence,
+        sensor_noise=sensor_noise,
+        limits=limits,
+        source=source,
+    )
+    if not is_grid:
+        return base
+    members = _members(c, top["grid"], initial_raw or {}, limits, base)
+    bounds = Initial(
+        mach=_hull(m.initial.mach for m in members),
+        altitude_ft=_hull(m.initial.altitude_ft for m in members),
+        heading_deg=_hull(m.initial.heading_deg for m in members),
+    )
+    return replace(base, initial=bounds, members=members)
+
+
+def _hull(ranges: Any) -> Range:
+    ranges = list(ranges)
+    return Range(min(r.low for r in ranges), max(r.high for r in ranges))
+
+
+def _initial(c: _Checker, raw: Mapping[str, Any], where: str, limits: Limits) -> Initial:
+    mach = c.number_or_range(c.require(raw, where, "mach"), f"{where}.mach", *_MACH)
+    alt = c.number_or_range(
+        c.require(raw, where, "altitude_ft"), f"{where}.altitude_ft", *_ALTITUDE_FT
+    )
+    heading = c.number_or_range(raw.get("heading_deg", 0.0), f"{where}.heading_deg", *_HEADING_DEG)
+    lo, hi = limits.mach
+    if mach.low < lo or mach.high > hi:
+        raise c.error(
+            f"{where}.mach",
+            f"Mach [{mach.low:g}, {mach.high:g}] is outside limits.mach [{lo:g}, {hi:g}]: "
+            "the episode would end at once",
+        )
+    if alt.low < limits.altitude_floor_ft:
+        raise c.error(
+            f"{where}.altitude_ft",
+            f"altitude {alt.low:g} ft is below limits.altitude_floor_ft "
+            f"{limits.altitude_floor_ft:g}: the episode would end at once",
+        )
+    return Initial(mach=mach, altitude_ft=alt, heading_deg=heading)
+
+
+def _commands(c: _Checker, raw: Any) -> tuple[CommandSegment, ...]:
+    tables = c.array_of_tables(raw, "commands")
+    if not tables:
+        raise c.error("commands", "expected at least one segment")
+    segments = []
+    last_end = -math.inf
+    for i, t in enumerate(tables):
+        where = f"commands[{i}]"
+        c.table(t, where, _SEGMENT)
+        end_when = None
+        if "end_when" in t:
+            text = c.string(t["end_when"], f"{where}.end_when")
+            try:
+                end_when = parse_condition(text)
+            except ValueError as exc:
+                raise c.error(f"{where}.end_when", str(exc)) from None
+        end_time = None
+        if "end_time_s" in t:
+            end_time = c.number(t["end_time_s"], f"{where}.end_time_s", 0.0, low_open=True)
+            if end_time <= last_end:
+                raise c.error(
+                    f"{where}.end_time_s",
+                    f"{end_time:g} s is not after an earlier segment's end_time_s "
+                    f"{last_end:g} s: end times are absolute and must increase",
+                )
+            last_end = end_time
+        is_last = i == len(tables) - 1
+        if is_last and (end_when is not None or end_time is not None):
+            key = "end_when" if end_when is not None else "end_time_s"
+            raise c.error(
+                f"{where}.{key}",
+                "the last segment holds to the end of the scenario and cannot end; "
+                "remove the end or add a segment after it",
+            )
+        if not is_last and end_when is None and end_time is None:
+            raise c.error(
+                where,
+                f"segment has no end_when or end_time_s, so commands[{i + 1}:] are unreachable",
+            )
+        segments.append(
+            CommandSegment(
+                p_deg_s=c.number(t.get("p_deg_s", 0.0), f"{where}.p_deg_s", *_P_DEG_S),
+                nz_g=c.number(t.get("nz_g", 1.0), f"{where}.nz_g", *_NZ_G),
+                end_when=end_when,
+                end_time_s=end_time,
+                p_jitter_deg_s=c.number(
+                    t.get("p_jitter_deg_s", 0.0), f"{where}.p_jitter_deg_s", 0.0, 100.0
+                ),
+                nz_jitter_g=c.number(t.get("nz_jitter_g", 0.0), f"{where}.nz_jitter_g", 0.0, 5.0),
+            )
+        )
+    return tuple(segments)
+
+
+def _random_commands(c: _Checker, raw: Any, dt_s: float) -> RandomCommands:
+    w = "random_commands"
+    t = c.table(raw, w, _RANDOM)
+    segment_s = c.number_or_range(c.require(t, w, "segment_s"), f"{w}.segment_s", 0.0, 3600.0)
+    if segment_s.low < dt_s:
+        raise c.error(f"{w}.segment_s", f"shortest segment {segment_s.low:g} s < dt_s {dt_s:g} s")
+    return RandomCommands(
+        segment_s=segment_s,
+        p_deg_s=c.number_or_range(c.require(t, w, "p_deg_s"), f"{w}.p_deg_s", *_P_DEG_S),
+        nz_g=c.number_or_range(c.require(t, w, "nz_g"), f"{w}.nz_g", *_NZ_G),
+        p_zero_probability=c.number(
+            t.get("p_zero_probability", 0.0), f"{w}.p_zero_probability", 0.0, 1.0
+        ),
+        nz_one_probability=c.number(
+            t.get("nz_one_probability", 0.0), f"{w}.nz_one_probability", 0.0, 1.0
+        ),
+    )
+
+
+def _failure(c: _Checker, raw: Mapping[str, Any], where: str) -> Failure:
+    c.table(raw, where, _FAILURE)
+    surface = c.choice(c.require(raw, where, "surface"), f"{where}.surface", SURFACES)
+    kind = c.choice(c.require(raw, where, "kind"), f"{where}.kind", FAILURE_KINDS)
+    onset_s = c.number(raw.get("onset_s", 0.0), f"{where}.onset_s", 0.0)
+    if kind == "effectiveness":
+        if "position_deg" in raw:
+            raise c.error(f"{where}.position_deg", "only for kind = 'stuck'")
+        value = c.number(c.require(raw, where, "value"), f"{where}.value", 0.0, 2.0)
+        return Failure(surface, kind, value, onset_s)
+    if "value" in raw:
+        raise c.error(
+            f"{where}.value", "not used for kind = 'stuck' (give position_deg, or omit it)"
+        )
+    position = None
+    if "position_deg" in raw:
+        position = c.number(raw["position_deg"], f"{where}.position_deg", -30.0, 30.0)
+    return Failure(surface, kind, None, onset_s, position)
+
+
+def _turbulence(c: _Checker, raw: Any) -> Turbulence:
+    t = c.table(raw, "turbulence", _TURBULENCE)
+    model = c.choice(t.get("model", "milspec"), "turbulence.model", tuple(TURBULENCE_MODELS))
+    severity = c.choice(t.get("severity", "moderate"), "turbulence.severity", tuple(SEVERITY_INDEX))
+    wind = c.number(
+        t.get("wind_speed_20ft_kt", SEVERITY_WIND_20FT_KT[severity]),
+        "turbulence.wind_speed_20ft_kt",
+        0.0,
+        100.0,
+    )
+    return Turbulence(model, severity, wind)
+
+
+def _sensor_noise(c: _Checker, raw: Any) -> SensorNoise:
+    t = c.table(raw, "sensor_noise", NOISE_SIGNALS)
+    return SensorNoise(**{k: c.number(v, f"sensor_noise.{k}", 0.0, 100.0) for k, v in t.items()})
+
+
+def _limits(c: _Checker, raw: Any) -> Limits:
+    t = c.table(raw, "limits", _LIMITS)
+    d = Limits()
+    bounds = {"alpha_deg": 90.0, "beta_deg": 90.0, "nz_g": 20.0}
+    values: dict[str, Any] = {}
+    for name, bound in bounds.items():
+        if name in t:
+            values[name] = c.pair(t[name], f"limits.{name}", -bound, bound)
+    if "mach" in t:
+        values["mach"] = c.pair(t["mach"], "limits.mach", 0.0, 3.0)
+    if "altitude_floor_ft" in t:
+        values["altitude_floor_ft"] = c.number(
+            t["altitude_floor_ft"], "limits.altitude_floor_ft", *_ALTITUDE_FT
+        )
+    return replace(d, **values)
+
+
+def _members(
+    c: _Checker,
+    raw: Any,
+    initial_raw: Mapping[str, Any],
+    limits: Limits,
+    base: Scenario,
+) -> tuple[Scenario, ...]:
+    grid = c.table(raw, "grid", ("members",))
+    tables = c.require(grid, "grid", "members")
+    if not isinstance(tables, list) or not tables:
+        raise c.error("grid.members", f"expected a non-empty array of tables, got {_show(tables)}")
+    members: list[Scenario] = []
+    seen: set[str] = set()
+    for i, t in enumerate(tables):
+        where = f"grid.members[{i}]"
+        c.table(t, where, _INITIAL)
+        merged = {**initial_raw, **t}
+        for key in ("mach", "altitude_ft"):
+            if key not in merged:
+                raise c.error(f"{where}.{key}", "missing required field (not in [initial] either)")
+            if isinstance(merged[key], list):
+                raise c.error(f"{where}.{key}", "a grid member's value must be a number")
+        initial = _initial(c, merged, where, limits)
+        mid = member_id(base.id, initial.mach.low, initial.altitude_ft.low)
+        if mid in seen:
+            raise c.error(where, f"duplicate member id '{mid}'")
+        seen.add(mid)
+        members.append(
+            replace(
+                base,
+                id=mid,
+                description=(
+                    f"{base.description} [member: Mach {initial.mach.low:g}, "
+                    f"{initial.altitude_ft.low:g} ft]"
+                ),
+                initial=initial,
+                grid_id=base.id,
+            )
+        )
+    return tuple(members)

@@ -1,0 +1,515 @@
+"""Tests for the scenarios package: shipped files, sampling, command schedules, validation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import scenarios
+from scenarios import CommandSchedule, Condition, Limits, ScenarioError, parse_condition
+
+SHIPPED_DIR = Path(scenarios.__file__).parent
+SHIPPED = sorted(p.stem for p in SHIPPED_DIR.glob("*.toml"))
+EXPECTED = {
+    "high-g-turn",
+    "high-g-turn-grid",
+    "high-g-turn-outside",
+    "left-stab-loss-30",
+    "pitch-doublet",
+    "roll-doublet",
+    "wind-up-turn",
+    "stuck-rudder",
+    "turbulence",
+    "sensor-noise",
+    "rl-train",
+}
+GRID_IDS = [
+    "high-g-turn-grid/m0.5-h10000",
+    "high-g-turn-grid/m0.6-h10000",
+    "high-g-turn-grid/m0.7-h10000",
+    "high-g-turn-grid/m0.8-h10000",
+    "high-g-turn-grid/m0.9-h10000",
+    "high-g-turn-grid/m0.7-h20000",
+    "high-g-turn-grid/m0.8-h20000",
+    "high-g-turn-grid/m0.9-h20000",
+]
+
+LEVEL = {"phi_deg": 0.0}
+
+
+def rng(seed: int = 0) -> np.random.Generator:
+    return np.random.default_rng(seed)
+
+
+# ------------------------------------------------------------------ shipped files
+
+
+def test_expected_files_are_shipped():
+    assert set(SHIPPED) == EXPECTED
+
+
+@pytest.mark.parametrize("sid", SHIPPED)
+def test_every_shipped_file_loads(sid):
+    sc = scenarios.load(sid)
+    assert sc.id == sid
+    assert sc.description and "\n" not in sc.description
+    assert sc.source.endswith(f"{sid}.toml")
+    assert scenarios.load(SHIPPED_DIR / f"{sid}.toml") == sc
+    for member in scenarios.expand(sc):
+        ep = member.sample(rng())
+        assert ep.duration_s == sc.duration_s > 0
+        assert 0 < ep.dt_s <= 0.1
+        assert ep.commands.update(0.0, {s: 0.0 for s in scenarios.SIGNALS})[2] == 0.0
+
+
+def test_available_ids_are_unique_and_mark_grids():
+    items = scenarios.available()
+    ids = [i for i, _ in items]
+    assert len(ids) == len(set(ids))
+    assert sorted(ids) == SHIPPED
+    desc = dict(items)
+    assert desc["high-g-turn-grid"].startswith("[grid: 8 members]")
+    assert not desc["high-g-turn"].startswith("[grid")
+    assert all("/" not in i for i in ids)
+
+
+def test_paper_maneuver_values():
+    sc = scenarios.load("high-g-turn")
+    assert (sc.initial.mach.low, sc.initial.altitude_ft.low) == (0.6, 10000.0)
+    assert sc.initial.mach.is_fixed and sc.initial.altitude_ft.is_fixed
+    assert sc.throttle == 1.0 and sc.duration_s == 30.0 and sc.dt_s == 0.0058
+    first, second = sc.commands
+    assert (first.p_deg_s, first.nz_g) == (10.0, 1.0)
+    assert first.end_when == Condition("phi_deg", ">=", 80.0)
+    assert (second.p_deg_s, second.nz_g, second.end_when, second.end_time_s) == (0, 5, None, None)
+    assert not sc.failures and sc.turbulence is None and sc.sensor_noise is None
+    assert not sc.is_random
+
+
+def test_failure_and_disturbance_scenarios():
+    (f,) = scenarios.load("left-stab-loss-30").failures
+    assert (f.surface, f.kind, f.value, f.onset_s, f.position_deg) == (
+        "left_stabilator",
+        "effectiveness",
+        0.7,
+        0.0,
+        None,
+    )
+    (f,) = scenarios.load("stuck-rudder").failures
+    assert (f.surface, f.kind, f.value, f.onset_s, f.position_deg) == (
+        "rudder",
+        "stuck",
+        None,
+        2.0,
+        None,
+    )
+    turb = scenarios.load("turbulence").turbulence
+    assert turb is not None
+    assert (turb.model, turb.severity, turb.turb_type, turb.severity_index) == (
+        "milspec",
+        "moderate",
+        3,
+        4,
+    )
+    props = turb.jsbsim_properties()
+    assert props["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] == pytest.approx(
+        30.0 * 1.6878, rel=1e-4
+    )
+    noise = scenarios.load("sensor-noise").sensor_noise
+    assert noise is not None
+    assert noise.as_dict() == {
+        "p_deg_s": 0.2,
+        "q_deg_s": 0.2,
+        "r_deg_s": 0.2,
+        "alpha_deg": 0.1,
+        "beta_deg": 0.1,
+        "nz_g": 0.02,
+        "phi_deg": 0.1,
+        "theta_deg": 0.1,
+    }
+
+
+# ------------------------------------------------------------------ grids
+
+
+def test_grid_expands_into_eight_loadable_members():
+    grid = scenarios.load("high-g-turn-grid")
+    assert grid.is_grid and len(grid.members) == 8
+    members = scenarios.expand("high-g-turn-grid")
+    assert [m.id for m in members] == GRID_IDS
+    for m in members:
+        assert not m.is_grid and m.grid_id == "high-g-turn-grid"
+        assert scenarios.load(m.id) == m
+        assert m.commands == scenarios.load("high-g-turn").commands
+    m = scenarios.load("high-g-turn-grid/m0.7-h20000")
+    assert (m.initial.mach.low, m.initial.altitude_ft.low) == (0.7, 20000.0)
+    assert scenarios.expand("high-g-turn") == [scenarios.load("high-g-turn")]
+
+
+def test_grid_cannot_be_sampled():
+    with pytest.raises(ScenarioError, match="grid"):
+        scenarios.load("high-g-turn-grid").sample(rng())
+
+
+def test_unknown_grid_member():
+    with pytest.raises(ScenarioError, match=r"m0\.6-h20000.*available"):
+        scenarios.load("high-g-turn-grid/m0.6-h20000")
+    with pytest.raises(ScenarioError, match="not a grid"):
+        scenarios.load("high-g-turn/m0.6-h10000")
+
+
+# ------------------------------------------------------------------ sampling
+
+
+@pytest.mark.parametrize("sid", [s for s in SHIPPED if s != "high-g-turn-grid"])
+def test_same_seed_gives_equal_episode(sid):
+    sc = scenarios.load(sid)
+    assert sc.sample(rng(7)) == sc.sample(rng(7))
+
+
+def test_fixed_scenario_is_independent_of_seed():
+    sc = scenarios.load("high-g-turn")
+    a, b = sc.sample(rng(1)), sc.sample(rng(2))
+    assert a == b
+    assert (a.mach, a.altitude_ft, a.heading_deg, a.throttle) == (0.6, 10000.0, 0.0, 1.0)
+    assert a.plant_seed is None
+
+
+def test_turbulence_episode_gets_a_plant_seed():
+    sc = scenarios.load("turbulence")
+    a, b = sc.sample(rng(1)), sc.sample(rng(2))
+    assert isinstance(a.plant_seed, int) and a.plant_seed != b.plant_seed
+    assert a.plant_seed == sc.sample(rng(1)).plant_seed
+
+
+def test_rl_train_draws_differ_by_seed_and_stay_in_range():
+    sc = scenarios.load("rl-train")
+    assert sc.is_random and sc.random_commands is not None
+    a, b = sc.sample(rng(1)), sc.sample(rng(2))
+    assert a.segments != b.segments
+    assert (a.mach, a.altitude_ft) != (b.mach, b.altitude_ft)
+    for seed in range(20):
+        ep = sc.sample(rng(seed))
+        assert 0.5 <= ep.mach < 0.9 and 5000 <= ep.altitude_ft < 30000
+        assert 0 <= ep.heading_deg < 360
+        ends = [s.end_time_s for s in ep.segments]
+        assert ends[-1] is None and all(e is not None for e in ends[:-1])
+        lengths = np.diff([0.0, *ends[:-1]])
+        assert np.all((lengths >= 1.0) & (lengths <= 4.0))
+        assert ends[-2] < ep.duration_s if len(ends) > 1 else True
+        for s in ep.segments:
+            assert -60 <= s.p_deg_s <= 60 and -1 <= s.nz_g <= 6
+
+
+def test_rl_train_zero_probabilities_are_used():
+    sc = scenarios.load("rl-train")
+    segs = [s for seed in range(50) for s in sc.sample(rng(seed)).segments]
+    p_zero = np.mean([s.p_deg_s == 0.0 for s in segs])
+    nz_one = np.mean([s.nz_g == 1.0 for s in segs])
+    assert 0.2 < p_zero < 0.4 and 0.2 < nz_one < 0.4
+
+
+def test_jitter_is_drawn_from_rng(tmp_path):
+    path = write(
+        tmp_path,
+        BASE.replace(
+            'end_when = "phi_deg >= 80"', 'end_when = "phi_deg >= 80"\np_jitter_deg_s = 1.0'
+        )
+        + "nz_jitter_g = 0.5\n",
+    )
+    sc = scenarios.load(path)
+    assert sc.is_random
+    a, b = sc.sample(rng(3)), sc.sample(rng(4))
+    assert a == sc.sample(rng(3)) and a != b
+    for ep in (a, b):
+        assert 9.0 <= ep.segments[0].p_deg_s <= 11.0 and ep.segments[0].p_deg_s != 10.0
+        assert 4.5 <= ep.segments[1].nz_g <= 5.5 and ep.segments[1].nz_g != 5.0
+        assert ep.segments[0].nz_g == 1.0
+
+
+# ------------------------------------------------------------------ command schedules
+
+
+def test_high_g_turn_schedule_switches_in_the_same_call():
+    ep = scenarios.load("high-g-turn").sample(rng())
+    cs = ep.commands
+    assert cs.update(0.0, {"phi_deg": 0.0}) == (10.0, 1.0, 0.0)
+    assert cs.update(7.9, {"phi_deg": 79.99}) == (10.0, 1.0, 0.0)
+    assert cs.segment_index == 0
+    assert cs.update(8.0, {"phi_deg": 80.0}) == (0.0, 5.0, 0.0)
+    assert (cs.segment_index, cs.segment_start_s) == (1, 8.0)
+    # the last segment holds whatever the signals do
+    assert cs.update(20.0, {"phi_deg": 0.0}) == (0.0, 5.0, 0.0)
+    copy = cs.copy()
+    cs.reset()
+    assert (cs.segment_index, cs.segment_start_s) == (0, 0.0)
+    assert copy.segment_index == 1
+    assert copy.update(21.0, LEVEL) == (0.0, 5.0, 0.0)
+    assert cs.update(0.0, LEVEL) == (10.0, 1.0, 0.0)
+    assert cs.required_signals == {"phi_deg"}
+
+
+def test_end_time_switching_with_accumulated_time():
+    ep = scenarios.load("pitch-doublet").sample(rng())
+    cs = ep.commands
+    seen = {}
+    n = round(ep.duration_s / 0.005)
+    for k in range(n):
+        t = 0.0 + k * 0.005
+        seen.setdefault(cs.update(t, {})[1], t)
+    assert list(seen) == [1.0, 3.0, -1.0]
+    assert seen[3.0] == pytest.approx(1.0, abs=1e-6)
+    assert seen[-1.0] == pytest.approx(2.5, abs=1e-6)
+    assert cs.segment_index == 3 and cs.update(9.0, {}) == (0.0, 1.0, 0.0)
+    assert cs.segment_start_s == pytest.approx(4.0, abs=1e-6)
+
+
+def test_float_time_a_hair_below_end_still_switches():
+    cs = CommandSchedule(scenarios.load("pitch-doublet").commands)
+    assert cs.update(sum([0.1] * 10) - 1e-12, {}) == (0.0, 3.0, 0.0)
+
+
+def test_whichever_end_comes_first():
+    sc = scenarios.load("wind-up-turn")
+    cs = sc.sample(rng()).commands
+    assert cs.update(1.0, {"phi_deg": 30.0}) == (30.0, 1.0, 0.0)
+    assert cs.update(2.4, {"phi_deg": 61.0}) == (0.0, 2.0, 0.0)  # condition first
+    cs.reset()
+    assert cs.update(3.0, {"phi_deg": 40.0}) == (0.0, 2.0, 0.0)  # time first
+    nz = [cs.update(t, {"phi_deg": 60.0})[1] for t in (5.9, 6.0, 9.0, 12.0, 15.0, 17.9)]
+    assert nz == [2.0, 3.0, 4.0, 5.0, 6.0, 6.0]
+
+
+def test_several_segments_can_end_in_one_call():
+    cs = CommandSchedule(scenarios.load("roll-doublet").commands)
+    assert cs.update(5.0, {}) == (0.0, 1.0, 0.0)
+    assert cs.segment_index == 3
+
+
+# ------------------------------------------------------------------ conditions and limits
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("phi_deg >= 80", Condition("phi_deg", ">=", 80.0)),
+        ("  abs( beta_deg )<2.5 ", Condition("beta_deg", "<", 2.5, use_abs=True)),
+        ("nz_g > -1e-1", Condition("nz_g", ">", -0.1)),
+        ("time_s<=12", Condition("time_s", "<=", 12.0)),
+    ],
+)
+def test_parse_condition(text, expected):
+    assert parse_condition(text) == expected
+
+
+def test_condition_holds():
+    c = parse_condition("abs(phi_deg) >= 80")
+    assert c.holds({"phi_deg": -80.0}) and not c.holds({"phi_deg": 79.0})
+    assert not parse_condition("phi_deg >= 80").holds({"phi_deg": -85.0})
+    assert parse_condition("q_deg_s < 0").holds({"q_deg_s": -0.1})
+
+
+@pytest.mark.parametrize(
+    "text", ["phi_deg == 80", "phi_deg >=", "80 <= phi_deg", "__import__('os') > 1", "phi > 1"]
+)
+def test_parse_condition_rejects(text):
+    with pytest.raises(ValueError):
+        parse_condition(text)
+
+
+def test_limits_violated():
+    lim = Limits()
+    ok = {"alpha_deg": 5.0, "beta_deg": 0.0, "nz_g": 1.0, "mach": 0.6, "altitude_ft": 10000.0}
+    assert lim.violated(ok) is None
+    assert lim.violated({**ok, "alpha_deg": 41.0}) == "alpha_deg"
+    assert lim.violated({**ok, "mach": 1.7}) == "mach"
+    assert lim.violated({**ok, "altitude_ft": 400.0}) == "altitude_floor_ft"
+
+
+# ------------------------------------------------------------------ bad input
+
+BASE = """\
+description = "test"
+duration_s = 30.0
+
+[initial]
+mach = 0.6
+altitude_ft = 10000.0
+
+[[commands]]
+p_deg_s = 10.0
+nz_g = 1.0
+end_when = "phi_deg >= 80"
+
+[[commands]]
+p_deg_s = 0.0
+nz_g = 5.0
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "bad-case.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def load_error(tmp_path: Path, text: str) -> str:
+    path = write(tmp_path, text)
+    with pytest.raises(ScenarioError) as info:
+        scenarios.load(path)
+    message = str(info.value)
+    assert "bad-case.toml" in message
+    assert isinstance(info.value, ValueError)
+    return message
+
+
+def test_base_is_valid(tmp_path):
+    sc = scenarios.load(write(tmp_path, BASE))
+    assert sc.id == "bad-case" and sc.dt_s == 0.0058 and sc.throttle == 1.0
+    assert sc.limits == Limits()
+
+
+def test_wrong_type(tmp_path):
+    msg = load_error(tmp_path, BASE.replace("mach = 0.6", 'mach = "fast"'))
+    assert msg.endswith(
+        "bad-case.toml: field 'initial.mach': expected a number or [low, high], got 'fast'"
+    )
+    msg = load_error(tmp_path, BASE.replace("duration_s = 30.0", "duration_s = true"))
+    assert "field 'duration_s'" in msg and "got true" in msg
+    msg = load_error(tmp_path, BASE.replace("p_deg_s = 0.0", "p_deg_s = [1, 2]"))
+    assert "field 'commands[1].p_deg_s'" in msg
+
+
+def test_unknown_field_with_suggestion(tmp_path):
+    msg = load_error(tmp_path, BASE.replace("mach = 0.6", "mahc = 0.6"))
+    assert "field 'initial.mahc'" in msg
+    assert "did you mean 'mach'?" in msg
+    assert "mach, altitude_ft, heading_deg" in msg
+    msg = load_error(tmp_path, "durration_s = 3.0\n" + BASE)
+    assert "field 'durration_s'" in msg and "did you mean 'duration_s'?" in msg
+    msg = load_error(tmp_path, BASE.replace("nz_g = 5.0", "nz_cmd_g = 5.0"))
+    assert "field 'commands[1].nz_cmd_g'" in msg and "did you mean 'nz_g'?" in msg
+
+
+def test_missing_field(tmp_path):
+    msg = load_error(tmp_path, BASE.replace('description = "test"\n', ""))
+    assert "field 'description': missing required field" in msg
+    msg = load_error(tmp_path, BASE.replace("altitude_ft = 10000.0\n", ""))
+    assert "field 'initial.altitude_ft': missing required field" in msg
+    commandless = BASE.split("[[commands]]")[0]
+    msg = load_error(tmp_path, commandless)
+    assert "field 'commands'" in msg and "missing" in msg
+
+
+@pytest.mark.parametrize(
+    ("condition", "words"),
+    [
+        ("phi_deg => 80", ["malformed"]),
+        ("phi_deg >= eighty", ["malformed"]),
+        ("bank_deg >= 80", ["unknown signal 'bank_deg'"]),
+        ("abs(phi) >= 80", ["unknown signal 'phi'", "did you mean 'phi_deg'?"]),
+    ],
+)
+def test_bad_condition(tmp_path, condition, words):
+    msg = load_error(tmp_path, BASE.replace("phi_deg >= 80", condition))
+    assert "field 'commands[0].end_when'" in msg
+    for w in words:
+        assert w in msg
+
+
+def test_low_greater_than_high(tmp_path):
+    msg = load_error(tmp_path, BASE.replace("mach = 0.6", "mach = [0.9, 0.5]"))
+    assert "field 'initial.mach'" in msg and "low 0.9 > high 0.5" in msg
+    msg = load_error(tmp_path, BASE + "\n[limits]\nalpha_deg = [40.0, -15.0]\n")
+    assert "field 'limits.alpha_deg'" in msg
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "where"),
+    [
+        ("mach = 0.6", "mach = 2.5", "initial.mach"),
+        ("mach = 0.6", "mach = [0.5, 2.1]", "initial.mach[1]"),
+        ("altitude_ft = 10000.0", "altitude_ft = 70000.0", "initial.altitude_ft"),
+        ("altitude_ft = 10000.0", "altitude_ft = 100.0", "initial.altitude_ft"),
+        ("duration_s = 30.0", "duration_s = 0.0", "duration_s"),
+        ("duration_s = 30.0", "duration_s = 30.0\ndt_s = 0.2", "dt_s"),
+        ("duration_s = 30.0", "duration_s = 30.0\ndt_s = 0", "dt_s"),
+        ("duration_s = 30.0", "duration_s = 30.0\nthrottle = 1.5", "throttle"),
+    ],
+)
+def test_out_of_range(tmp_path, old, new, where):
+    msg = load_error(tmp_path, BASE.replace(old, new))
+    assert f"field '{where}'" in msg
+
+
+def test_bad_failures(tmp_path):
+    fail = '\n[[failures]]\nsurface = "left_stabilator"\nkind = "effectiveness"\nvalue = 3.0\n'
+    assert "field 'failures[0].value'" in load_error(tmp_path, BASE + fail)
+    msg = load_error(tmp_path, BASE + fail.replace("left_stabilator", "left_stab"))
+    assert "field 'failures[0].surface'" in msg and "did you mean 'left_stabilator'?" in msg
+    msg = load_error(tmp_path, BASE + fail.replace("value = 3.0", ""))
+    assert "field 'failures[0].value': missing required field" in msg
+    msg = load_error(tmp_path, BASE + fail.replace('"effectiveness"', '"stuck"'))
+    assert "field 'failures[0].value'" in msg
+    ok = BASE + fail.replace('"effectiveness"', '"stuck"').replace("value", "position_deg")
+    (f,) = scenarios.load(write(tmp_path, ok, "ok.toml")).failures
+    assert (f.kind, f.value, f.position_deg) == ("stuck", None, 3.0)
+
+
+def test_bad_turbulence_and_noise(tmp_path):
+    msg = load_error(tmp_path, BASE + '\n[turbulence]\nseverity = "strong"\n')
+    assert "field 'turbulence.severity'" in msg and "light | moderate | severe" in msg
+    msg = load_error(tmp_path, BASE + "\n[sensor_noise]\np_deg_s = -0.1\n")
+    assert "field 'sensor_noise.p_deg_s'" in msg
+    sc = scenarios.load(write(tmp_path, BASE + '\n[turbulence]\nseverity = "severe"\n', "t.toml"))
+    assert sc.turbulence is not None
+    assert (sc.turbulence.severity_index, sc.turbulence.wind_speed_20ft_kt) == (6, 45.0)
+
+
+def test_bad_timeline(tmp_path):
+    msg = load_error(tmp_path, BASE.replace('end_when = "phi_deg >= 80"\n', ""))
+    assert "field 'commands[0]'" in msg and "unreachable" in msg
+    msg = load_error(tmp_path, BASE + "end_time_s = 12.0\n")
+    assert "field 'commands[1].end_time_s'" in msg and "last segment" in msg
+    two_times = BASE.replace('end_when = "phi_deg >= 80"', "end_time_s = 5.0")
+    two_times = two_times.replace("nz_g = 5.0", "nz_g = 5.0\nend_time_s = 4.0\n[[commands]]")
+    msg = load_error(tmp_path, two_times)
+    assert "field 'commands[1].end_time_s'" in msg and "must increase" in msg
+    msg = load_error(tmp_path, BASE.split("[[commands]]")[0] + "[commands]\np_deg_s = 1.0\n")
+    assert "field 'commands': expected an array of tables ([[commands]]), got a table" in msg
+    both = BASE + "\n[random_commands]\nsegment_s = 1.0\np_deg_s = 0.0\nnz_g = 1.0\n"
+    assert "field 'random_commands'" in load_error(tmp_path, both)
+
+
+def test_bad_grid(tmp_path):
+    grid = BASE + "\n[grid]\nmembers = [{ mach = 0.5 }, { mach = 0.5 }]\n"
+    assert "duplicate member id 'bad-case/m0.5-h10000'" in load_error(tmp_path, grid)
+    grid = BASE + "\n[grid]\nmembers = [{ mach = [0.5, 0.6] }]\n"
+    assert "field 'grid.members[0].mach'" in load_error(tmp_path, grid)
+    grid = BASE + "\n[grid]\nmembers = [{ mach = 0.5, alt_ft = 1.0 }]\n"
+    msg = load_error(tmp_path, grid)
+    assert "field 'grid.members[0].alt_ft'" in msg and "did you mean 'altitude_ft'?" in msg
+    ok = BASE + "\n[grid]\nmembers = [{ mach = 0.55 }, { mach = 1.0, altitude_ft = 5000.0 }]\n"
+    sc = scenarios.load(write(tmp_path, ok, "g.toml"))
+    assert [m.id for m in scenarios.expand(sc)] == ["g/m0.55-h10000", "g/m1.0-h5000"]
+
+
+def test_unknown_id_lists_available_with_suggestion():
+    with pytest.raises(ScenarioError) as info:
+        scenarios.load("hi-g-turn")
+    msg = str(info.value)
+    assert "unknown scenario id 'hi-g-turn'" in msg
+    assert "did you mean 'high-g-turn'?" in msg
+    assert all(sid in msg for sid in SHIPPED)
+
+
+def test_toml_syntax_error(tmp_path):
+    msg = load_error(tmp_path, BASE.replace("mach = 0.6", "mach = 0.6 0.7"))
+    assert "invalid TOML" in msg and "line 5" in msg
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(ScenarioError, match=r"nope\.toml: no such file"):
+        scenarios.load(tmp_path / "nope.toml")
