@@ -18,7 +18,7 @@ from typing import Literal
 import jsbsim
 import numpy as np
 
-from nnfc_gym.plant.paths import AIRCRAFT_NAME, AIRCRAFT_ROOT
+from nnfc_gym.plant.paths import AIRCRAFT_NAME, AIRCRAFT_ROOT, CANONICAL_IC
 
 DEFAULT_DT_S = 0.0058
 """The paper's integration step (s)."""
@@ -166,8 +166,16 @@ class F18Plant:
         if not (0.0 < dt_s <= 0.1) or not math.isfinite(dt_s):
             raise ValueError(f"dt_s must be in (0, 0.1] s, got {dt_s!r}")
         self.dt_s = float(dt_s)
-        self.fdm = new_fdm(self.dt_s)
-        pm = self.fdm.get_property_manager()
+        self._bind(new_fdm(self.dt_s))
+        self._x = np.zeros(len(_STATE_SPEC))
+        self._failures: dict[str, dict[str, float]] = {}
+        self._turbulence: tuple[str, int, float] = ("none", 0, 0.0)
+        self._turbulence_seed: int | None = None
+        self.last_trim = None
+
+    def _bind(self, fdm: jsbsim.FGFDMExec) -> None:
+        self.fdm = fdm
+        pm = fdm.get_property_manager()
 
         def node(name: str):
             n = pm.get_node(name, False)
@@ -175,16 +183,23 @@ class F18Plant:
                 raise RuntimeError(f"JSBSim property {name!r} is missing from the F/A-18 model")
             return n
 
-        self._node = node
         self._get = [node(prop).get_double_value for _, prop, _ in _STATE_SPEC]
         self._set_cmd = tuple(
             node(f"fcs/{_SURFACE_KEY[s]}-cmd-deg").set_double_value for s in SURFACES[:3]
         )
         self._set_throttle = node("fcs/throttle-cmd-norm").set_double_value
-        self._x = np.zeros(len(_STATE_SPEC))
-        self._failures: dict[str, dict[str, float]] = {}
-        self._turbulence: tuple[str, int, float] = ("none", 0, 0.0)
-        self.last_trim = None
+
+    def rebuild(self) -> None:
+        """Replace the JSBSim instance with a new one (about 6 ms); failures and turbulence
+        settings carry over.
+
+        A reused instance is repeatable to about 1e-12 relative: JSBSim's initial-condition
+        setters round differently depending on what the instance flew before (the rounding of
+        its still-air wind vector is kept across resets). Runs that start from a new instance
+        are bit-for-bit identical; the env rebuilds on every seeded reset for that reason."""
+        self._bind(new_fdm(self.dt_s))
+        self._apply_failure_properties()
+        self._apply_turbulence()
 
     # ------------------------------------------------------------------------------ reset/trim
     def set_initial_condition(
@@ -208,6 +223,10 @@ class F18Plant:
                 raise ValueError(f"{name} must be finite, got {v!r}")
         f = self.fdm
         f.reset_to_initial_conditions(0)
+        # JSBSim's initial-condition setters start from the IC object's previous values; a
+        # canonical file first keeps what the last flight leaves behind to rounding level.
+        if not f.get_ic().load(str(CANONICAL_IC), False):
+            raise RuntimeError(f"JSBSim could not load {CANONICAL_IC}")
         ic = {
             "ic/lat-geod-deg": latitude_deg,
             "ic/long-gc-deg": longitude_deg,
@@ -378,19 +397,21 @@ class F18Plant:
     ) -> None:
         """Use JSBSim's own turbulence: ``milspec`` (Dryden, MIL-F-8785C) or ``tustin``, with
         the probability-of-exceedance ``severity`` index (0..7) and the wind at 20 ft (knots).
-        ``seed`` sets JSBSim's random seed (for repeatable runs). Kept across resets."""
+        ``seed`` sets JSBSim's random seed, applied again at every reset (for repeatable runs).
+        Kept across resets."""
         if model not in _TURB_TYPE:
             raise ValueError(f"unknown turbulence model {model!r}; expected {tuple(_TURB_TYPE)}")
         if not 0 <= int(severity) <= 7:
             raise ValueError(f"turbulence severity must be 0..7, got {severity!r}")
         self._turbulence = (model, int(severity), float(wind_speed_20ft_kt))
-        if seed is not None:
-            self.fdm["simulation/randomseed"] = float(seed)
+        self._turbulence_seed = None if seed is None else int(seed)
         self._apply_turbulence()
 
     def _apply_turbulence(self) -> None:
         model, severity, wind_kt = self._turbulence
         f = self.fdm
+        if self._turbulence_seed is not None:
+            f["simulation/randomseed"] = float(self._turbulence_seed)
         f["atmosphere/turb-type"] = _TURB_TYPE[model]
         f["atmosphere/turbulence/milspec/severity"] = severity
         f["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = wind_kt * 1.6878098571

@@ -18,6 +18,7 @@ from nnfc_gym.plant.f18 import SURFACE_LIMITS_DEG, F18Plant
 
 G_FPS2 = 32.174049
 ALPHA_RANGE_DEG = (-10.0, 35.0)
+SETTLE_PASSES = 12
 
 
 class TrimError(RuntimeError):
@@ -87,6 +88,12 @@ def trim_plant(
     best = None
     for alpha0 in (4.0, 10.0, 1.0, 18.0):
         x0 = [alpha0, -2.0] + ([] if throttle is not None else [0.6])
+        # JSBSim's alpha-dot at an initial condition uses the accelerations of the previous
+        # evaluation, so a reused instance remembers its last flight. Evaluating the start point
+        # a few times contracts that memory (by ~1e-2 per pass) below the last bit, which makes
+        # the trim, and every run after it, bit-for-bit repeatable on a reused instance.
+        for _ in range(SETTLE_PASSES):
+            _residual(np.asarray(x0, dtype=float), plant, cond, throttle)
         sol = root(_residual, x0, args=(plant, cond, throttle), method="hybr", tol=tol)
         err = float(np.max(np.abs(sol.fun)))
         if best is None or err < best[1]:
@@ -106,7 +113,8 @@ def trim_plant(
         raise TrimError(f"no level trim at {where}: stabilator {stab:.1f} deg beyond travel")
     if throttle is None and not (0.0 <= thr <= 1.0):
         raise TrimError(f"no level trim at {where}: needs throttle {thr:.2f} (thrust limit)")
-    _residual(x, plant, cond, throttle)  # leave the plant exactly at the solution
+    for _ in range(2):  # leave the plant at the solution, alpha-dot consistent with it
+        _residual(x, plant, cond, throttle)
     f = plant.fdm
     return Trim(
         mach=float(mach),
