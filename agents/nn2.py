@@ -32,6 +32,7 @@ four coefficients are ``base @ W_i`` -- this is what makes the fixed point cheap
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, NamedTuple
@@ -249,9 +250,8 @@ def nn2_base(
     """Shared block ``phi_k(M) alpha^l (h/h_scale)^m``, shape ``(...,) -> (..., 210)``, k-major."""
     phi = gaussian_rbf(mach, config.centres_array, config.widths_array)
     a = monomials(alpha_rad, config.alpha_max_power)
-    hn = monomials(np.asarray(altitude_ft, dtype=float) / config.altitude_scale_ft,
-                   config.altitude_max_power)  # fmt: skip
-    return sigma_pi(phi, a, hn)
+    hn = np.asarray(altitude_ft, dtype=float) / config.altitude_scale_ft
+    return sigma_pi(phi, a, monomials(hn, config.altitude_max_power))
 
 
 def nn2_basis(
@@ -325,7 +325,8 @@ def adaptation_rate(
         w_dot -= (np.multiply(gamma, sigma) * np.abs(s))[..., None] * weights
     if e_norm_p is not None:
         inside = np.asarray(e_norm_p) <= dead_zone
-        w_dot = np.where(inside[..., None], 0.0, w_dot)
+        if inside.any():
+            w_dot = np.where(inside[..., None], 0.0, w_dot)
     elif not _is_zero(dead_zone):
         raise ValueError("a dead zone needs e_norm_p = ||e||_P")
     return w_dot
@@ -341,8 +342,8 @@ def project_to_ball(w: ArrayLike, w_max: ArrayLike | None) -> NDArray[np.float64
     if w_max is None:
         return w
     norm = np.sqrt(np.einsum("...i,...i->...", w, w))
-    outside = norm > w_max
-    if not np.any(outside):
+    outside = np.asarray(norm > w_max)
+    if not outside.any():
         return w
     scale = np.where(outside, np.divide(w_max, np.where(outside, norm, 1.0)), 1.0)
     return w * scale[..., None]
@@ -352,13 +353,20 @@ def project_to_ball(w: ArrayLike, w_max: ArrayLike | None) -> NDArray[np.float64
 
 
 class FixedPointResult(NamedTuple):
-    """Solution of Eq. 16 per channel: ``u_ad`` (rad/s^2), ``converged`` (bool), the final
-    residual ``u_ad - w^T beta(v - u_ad)`` and the number of Newton steps taken."""
+    """Solution of Eq. 16 per channel.
+
+    ``u_ad`` (rad/s^2); ``converged`` (bool); ``residual = u_ad - w^T beta(v - u_ad)``;
+    ``iterations`` (max Newton steps over channels); ``margin = 1 + d(w^T beta)/du`` at the
+    solution, i.e. ``dG/du_ad``: the fixed point is locally unique and well conditioned while
+    ``margin`` is well above 0 (it is 1 for weights that do not depend on ``u``). As it goes to
+    0 the solution folds (Assumption 1 fails locally) and ``u_ad ~ 1/margin`` blows up.
+    """
 
     u_ad: np.ndarray
     converged: np.ndarray
     residual: np.ndarray
     iterations: int
+    margin: np.ndarray
 
 
 def u_polynomial_coeffs(
@@ -375,6 +383,45 @@ def u_polynomial_coeffs(
     return np.matmul(b[..., None, :], W)[..., 0, :]
 
 
+def _root_fallback(
+    cs: list[float], v: float, u_scale: float, a0: float, tol: float
+) -> tuple[float, float, bool, float] | None:
+    """Fallback when Newton fails: the real roots of the polynomial form of Eq. 16.
+
+    With ``u_ad = v - u_scale z`` Eq. 16 reads ``p(z) + u_scale z - v = 0``; solve it by the
+    companion matrix, take the real root whose ``u_ad`` is nearest ``a0`` and polish it with
+    Newton. Returns ``(u_ad, residual, converged, margin)`` or None if there is no real root.
+    """
+    q = np.array(cs, dtype=float)
+    q[0] -= v
+    if q.size > 1:
+        q[1] += u_scale
+    if not np.all(np.isfinite(q)) or q.size < 2:
+        return None
+    nz = np.nonzero(q)[0]
+    q = q[: nz[-1] + 1] if nz.size else q[:1]
+    if q.size < 2:
+        return None
+    roots = np.polynomial.polynomial.polyroots(q)
+    scale = 1.0 + np.abs(roots)
+    real = roots[np.abs(roots.imag) <= 1e-7 * scale].real
+    if real.size == 0:
+        return None
+    cand = v - u_scale * real
+    a = float(cand[np.argmin(np.abs(cand - a0))])
+    inv_s = 1.0 / u_scale
+    dc = [n * cs[n] * inv_s for n in range(1, len(cs))]
+    g = gp = 0.0
+    for _ in range(3):
+        z = (v - a) * inv_s
+        g = a - float(np.polynomial.polynomial.polyval(z, cs))
+        gp = 1.0 + (float(np.polynomial.polynomial.polyval(z, dc)) if dc else 0.0)
+        if abs(g) <= tol or gp == 0.0:
+            break
+        a -= g / gp
+    return a, g, abs(g) <= tol, gp
+
+
 def solve_fixed_point(
     coeffs: ArrayLike,
     v: ArrayLike,
@@ -389,20 +436,22 @@ def solve_fixed_point(
     Newton's method on the scalar residual ``G(a) = a - p((v - a)/u_scale)``,
     ``G'(a) = 1 + p'(z)/u_scale``, vectorized over channels and warm-started at ``u_ad0``
     (previous step's solution; 0 if None). Stops when ``max|G| <= tol`` or after ``max_iter``
-    steps. If it does not converge, the last iterate is returned with ``converged = False``
-    (non-finite iterates are replaced by ``u_ad0``). Newton is used rather than the plain
-    iteration ``a <- p(z)`` because it also converges where ``|p'(z)| >= u_scale`` (no
-    contraction) and needs 1-2 steps from a warm start.
+    steps. Newton is used rather than the plain iteration ``a <- p(z)`` because it also
+    converges where ``|p'(z)| >= u_scale`` (no contraction) and needs 1-2 steps from a warm
+    start. If Newton does not converge (far from the warm start, strongly nonlinear weights),
+    the real roots of the polynomial form ``p(z) + u_scale z - v = 0`` are computed (companion
+    matrix) and the one nearest ``u_ad0`` is taken; if that fails too (no real root, possible
+    only for even ``u_max_power``) the last Newton iterate is returned with
+    ``converged = False`` (non-finite iterates are replaced by ``u_ad0``).
     """
     c = np.asarray(coeffs, dtype=float)
     v = np.asarray(v, dtype=float)
     deg = c.shape[-1] - 1
     inv_s = 1.0 / np.asarray(u_scale, dtype=float)
-    shape = np.broadcast_shapes(v.shape, c.shape[:-1])
-    a0 = np.zeros(shape) if u_ad0 is None else np.broadcast_to(np.asarray(u_ad0, float), shape)
+    a0 = np.zeros(v.shape) if u_ad0 is None else np.asarray(u_ad0, dtype=float)
     a = a0
-    cols = list(np.moveaxis(c, -1, 0))  # c_0 .. c_deg, each (...)
-    dcols = [n * cols[n] for n in range(1, deg + 1)]  # coefficients of p'(z)
+    cols = [c[..., n] for n in range(deg + 1)]  # c_0 .. c_deg, each (...)
+    dcols: list[np.ndarray] = []  # coefficients of p'(z), built on the first Newton step
     it = 0
     while True:
         z = (v - a) * inv_s
@@ -410,10 +459,13 @@ def solve_fixed_point(
         for n in range(deg - 1, -1, -1):  # Horner over the (fixed, small) degree
             p = p * z + cols[n]
         g = a - p
-        conv = abs(g) <= tol
-        if it >= max_iter or conv.all():
+        if it >= max_iter or abs(g).max() <= tol:
             break
-        if deg >= 1:
+        if deg == 0:
+            a = p + 0.0 * a  # u_ad = c_0 exactly
+        else:
+            if not dcols:
+                dcols = [n * cols[n] for n in range(1, deg + 1)]
             dp = dcols[-1]
             for n in range(deg - 2, -1, -1):
                 dp = dp * z + dcols[n]
@@ -421,14 +473,93 @@ def solve_fixed_point(
             if not gp.all():  # exact zero slope: avoid 0-division (huge but finite step)
                 gp = np.where(gp == 0.0, 1e-12, gp)
             a = a - g / gp
-        else:
-            a = p
         it += 1
-    if not conv.all():
+    if not dcols:
+        dcols = [n * cols[n] for n in range(1, deg + 1)]
+    dp = dcols[-1] if deg else np.zeros_like(z)
+    for n in range(deg - 2, -1, -1):
+        dp = dp * z + dcols[n]
+    margin = 1.0 + dp * inv_s
+    conv = abs(g) <= tol
+    if not conv.all():  # rare: fall back to the polynomial's real roots, entry by entry
+        shape = np.broadcast_shapes(a.shape, g.shape)
+        a, g, margin = (np.array(np.broadcast_to(x, shape)) for x in (a, g, margin))
+        conv = np.array(np.broadcast_to(conv, shape))
+        cb = np.broadcast_to(c, (*shape, deg + 1))
+        vb, sb = np.broadcast_to(v, shape), np.broadcast_to(1.0 / inv_s, shape)
+        a0b = np.broadcast_to(a0, shape)
+        for idx in np.ndindex(shape):
+            if conv[idx]:
+                continue
+            cs_i, v_i, s_i, a0_i = cb[idx].tolist(), float(vb[idx]), float(sb[idx]), float(a0b[idx])
+            fb = _root_fallback(cs_i, v_i, s_i, a0_i, tol)
+            if fb is not None and (fb[2] or not np.isfinite(a[idx])):
+                a[idx], g[idx], conv[idx], margin[idx] = fb
         bad = ~np.isfinite(a)
         if bad.any():
-            a = np.where(bad, a0, a)
-    return FixedPointResult(a, conv, g, it)
+            a = np.where(bad, a0b, a)
+    return FixedPointResult(a, conv, g, it, margin)
+
+
+def _solve_channels_scalar(
+    coeffs: np.ndarray, v: np.ndarray, inv_s: np.ndarray, a0: np.ndarray, max_iter: int, tol: float
+) -> FixedPointResult:
+    """Same Newton iteration as :func:`solve_fixed_point` for a few channels (2-D ``coeffs``),
+    run in Python floats. Used by :meth:`NN2.output`: for 3 channels it is ~7x faster than the
+    numpy version, whose cost is dominated by per-call overhead on 3-element arrays."""
+    out, res, conv, marg = [], [], [], []
+    iters = 0
+    for cs, vi, ki, ai0 in zip(
+        coeffs.tolist(), v.tolist(), inv_s.tolist(), a0.tolist(), strict=True
+    ):
+        ai = ai0
+        it = 0
+        if len(cs) == 4:  # the paper's cubic in u (Eq. 30), unrolled
+            c0, c1, c2, c3 = cs
+            d1, d2, d3 = c1 * ki, 2.0 * c2 * ki, 3.0 * c3 * ki
+            while True:
+                z = (vi - ai) * ki
+                g = ai - (((c3 * z + c2) * z + c1) * z + c0)
+                if abs(g) <= tol or it >= max_iter:
+                    break
+                gp = 1.0 + (d3 * z + d2) * z + d1
+                ai -= g / (gp if gp != 0.0 else 1e-12)
+                it += 1
+            gp = 1.0 + (d3 * z + d2) * z + d1
+        else:
+            rc = cs[::-1]  # c_deg .. c_0 (Horner order)
+            dc = [n * cs[n] * ki for n in range(len(cs) - 1, 0, -1)]  # p'(z)/u_scale
+            while True:
+                z = (vi - ai) * ki
+                p = 0.0
+                for cn in rc:
+                    p = p * z + cn
+                g = ai - p
+                if abs(g) <= tol or it >= max_iter:
+                    break
+                dp = 0.0
+                for cn in dc:
+                    dp = dp * z + cn
+                gp = 1.0 + dp
+                ai -= g / (gp if gp != 0.0 else 1e-12)
+                it += 1
+            dp = 0.0
+            for cn in dc:
+                dp = dp * z + cn
+            gp = 1.0 + dp
+        ok = abs(g) <= tol
+        if not ok:  # rare: real roots of the polynomial form, nearest the warm start
+            fb = _root_fallback(cs, vi, 1.0 / ki, ai0, tol)
+            if fb is not None and (fb[2] or not math.isfinite(ai)):
+                ai, g, ok, gp = fb
+            if not math.isfinite(ai):
+                ai = ai0
+        out.append(ai)
+        res.append(g)
+        conv.append(ok)
+        marg.append(gp)
+        iters = max(iters, it)
+    return FixedPointResult(np.array(out), np.array(conv), np.array(res), iters, np.array(marg))
 
 
 def solve_u_ad(
@@ -468,6 +599,12 @@ class NN2:
 
     Diagnostics after each call: ``weights`` (3, 840), ``weight_norms`` (3,), ``u_ad`` (3,),
     ``u`` (3,), ``converged`` (3,), ``s`` (3,), ``e_norm_p`` (3,), ``dead_zone_active`` (3,).
+
+    Caveat (u in the basis, Eq. 30): the learned slope ``d u_ad / d u`` is only weakly
+    identifiable when ``u`` is nearly a function of the other inputs along the trajectory; if
+    it drifts to 1 the fixed point of Eq. 16 folds (``info["margin"] -> 0``) and ``u_ad``
+    blows up. Too large ``gamma`` or too small ``u_scale`` make this likely; e-modification,
+    projection and persistent excitation help. Monitor ``info["margin"]``.
     """
 
     def __init__(self, config: NN2Config | None = None) -> None:
@@ -475,6 +612,10 @@ class NN2:
         cfg = self.config
         self._centres = cfg.centres_array
         self._widths = cfg.widths_array
+        self._neg_half_inv_w2 = -0.5 / self._widths**2
+        n_l, n_m = cfg.alpha_max_power + 1, cfg.altitude_max_power + 1
+        self._l_exp = np.repeat(np.arange(n_l), n_m)  # (l, m) of the alpha^l h^m terms, m fastest
+        self._m_exp = np.tile(np.arange(n_m), n_l)
         self._inv_h = 1.0 / cfg.altitude_scale_ft
         self._u_scale = cfg.u_scale_array
         self._inv_u = 1.0 / self._u_scale
@@ -505,31 +646,38 @@ class NN2:
         return np.sqrt(np.einsum("ij,ij->i", self.weights, self.weights))
 
     def base(self, mach: float, alpha_rad: float, altitude_ft: float) -> np.ndarray:
-        """Shared block ``phi_k(M) alpha^l h^m`` (210,) at one flight condition."""
-        phi = gaussian_rbf(mach, self._centres, self._widths)
-        a = monomials(alpha_rad, self.config.alpha_max_power)
-        h = monomials(altitude_ft * self._inv_h, self.config.altitude_max_power)
-        return sigma_pi(phi, a, h)
+        """Shared block ``phi_k(M) alpha^l h^m`` (210,) at one flight condition.
+
+        Same values as :func:`nn2_base` (tested), specialised for scalar inputs: the
+        ``alpha^l h^m`` sigma-pi terms come from precomputed (l, m) exponent tables and are
+        combined with the Mach Gaussians in one outer product.
+        """
+        t = float(mach) - self._centres
+        phi = np.exp(t * t * self._neg_half_inv_w2)
+        ah = float(alpha_rad) ** self._l_exp * (float(altitude_ft) * self._inv_h) ** self._m_exp
+        return (phi[:, None] * ah).ravel()
 
     def output(
         self, mach: float, alpha_rad: float, altitude_ft: float, v: ArrayLike
     ) -> tuple[np.ndarray, np.ndarray, dict[str, Any]]:
         """``u_ad`` (3,) [rad/s^2] solving Eq. 16, the basis ``beta`` (3, 840) at ``u = v - u_ad``
-        and ``info`` (converged, residual, iterations, u). ``v = u_pd + x''_c`` (3,)."""
+        and ``info`` (converged, residual, iterations, margin, u); ``v = u_pd + x''_c`` (3,).
+
+        Newton on Eq. 16 per channel (see :func:`solve_fixed_point`), warm-started at the
+        previous ``u_ad``; on non-convergence the last iterate is used and
+        ``info["converged"]`` is False. Watch ``info["margin"]`` (see
+        :class:`FixedPointResult`): values near 0 mean the learned ``d u_ad / d u`` approaches 1.
+        """
         cfg = self.config
         v = np.asarray(v, dtype=float)
         base = self.base(mach, alpha_rad, altitude_ft)
         coeffs = u_polynomial_coeffs(self.weights, base, cfg.u_max_power)
-        res = solve_fixed_point(
-            coeffs,
-            v,
-            self._u_scale,
-            u_ad0=self.u_ad,
-            max_iter=cfg.fixed_point_iterations,
-            tol=cfg.fixed_point_tol,
+        res = _solve_channels_scalar(
+            coeffs, v, self._inv_u, self.u_ad, cfg.fixed_point_iterations, cfg.fixed_point_tol
         )
         u = v - res.u_ad
-        beta = sigma_pi(base, monomials(u * self._inv_u, cfg.u_max_power))
+        un_pow = monomials(u * self._inv_u, cfg.u_max_power)  # (3, 4)
+        beta = np.einsum("b,cn->cbn", base, un_pow).reshape(3, -1)  # = sigma_pi(base, un_pow)
         self.u_ad = res.u_ad
         self.u = u
         self.converged = res.converged
@@ -537,6 +685,7 @@ class NN2:
             "converged": res.converged,
             "residual": res.residual,
             "iterations": res.iterations,
+            "margin": res.margin,
             "u": u,
         }
         return res.u_ad, beta, info
@@ -572,7 +721,8 @@ class NN2:
             dead_zone=self._dead_zone if self._dead_zone_on else 0.0,
             sigma=self._sigma,
         )
-        self.weights += dt_s * w_dot
+        w_dot *= dt_s  # explicit Euler: w <- w + dt * w'
+        self.weights += w_dot
         if self._w_max is not None:
             self.weights = project_to_ball(self.weights, self._w_max)
         self.s = s
