@@ -190,24 +190,28 @@ def _manoeuvre(plant, steps=300):
     )
 
 
-def test_reset_reuses_the_instance_and_rebuild_is_bit_for_bit(plant):
+def test_reset_reuses_the_instance_bit_for_bit(plant):
     fdm = plant.fdm
     a = _manoeuvre(plant)
+    plant.reset(0.9, 30000.0, 135.0)  # fly something else in between
+    for _ in range(300):
+        plant.step(-5.0, 3.0, 10.0)
     b = _manoeuvre(plant)
     assert plant.fdm is fdm
-    # A reused instance repeats to rounding level (JSBSim's IC rounding remembers the past) ...
-    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-9)
-    # ... and a rebuilt one exactly, whatever the old one flew.
-    plant.rebuild()
-    assert plant.fdm is not fdm
-    c = _manoeuvre(plant)
-    d = _manoeuvre(F18Plant())
-    np.testing.assert_array_equal(c, d)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(a, _manoeuvre(F18Plant()))
 
 
-def test_failures_survive_a_rebuild(plant):
+@pytest.mark.parametrize("heading_deg", [0.0, 90.0, 225.0])
+def test_trim_at_any_heading_in_still_air(plant, heading_deg):
+    trim = plant.reset(0.6, 10000.0, heading_deg)
+    assert 2.0 <= trim.alpha_deg <= 6.0
+    assert plant.state().psi_deg == pytest.approx(heading_deg % 360.0, abs=1e-9)
+    assert abs(plant["atmosphere/total-wind-north-fps"]) < 1e-9
+
+
+def test_failures_survive_a_reset(plant):
     plant.set_effectiveness("left_stabilator", 0.7)
-    plant.rebuild()
     plant.reset(0.6, 10000.0)
     assert plant["failures/left-stab-effectiveness"] == 0.7
     plant.clear_failures()
@@ -216,7 +220,6 @@ def test_failures_survive_a_rebuild(plant):
 def test_turbulence_is_seeded(plant):
     def run(seed):
         plant.set_turbulence("milspec", 4, 30.0, seed=seed)
-        plant.rebuild()
         trim = plant.reset(0.6, 3000.0)
         return np.array(
             [plant.step(trim.stabilator_deg, trim.stabilator_deg, 0.0) for _ in range(300)]

@@ -189,18 +189,6 @@ class F18Plant:
         )
         self._set_throttle = node("fcs/throttle-cmd-norm").set_double_value
 
-    def rebuild(self) -> None:
-        """Replace the JSBSim instance with a new one (about 6 ms); failures and turbulence
-        settings carry over.
-
-        A reused instance is repeatable to about 1e-12 relative: JSBSim's initial-condition
-        setters round differently depending on what the instance flew before (the rounding of
-        its still-air wind vector is kept across resets). Runs that start from a new instance
-        are bit-for-bit identical; the env rebuilds on every seeded reset for that reason."""
-        self._bind(new_fdm(self.dt_s))
-        self._apply_failure_properties()
-        self._apply_turbulence()
-
     # ------------------------------------------------------------------------------ reset/trim
     def set_initial_condition(
         self,
@@ -223,8 +211,9 @@ class F18Plant:
                 raise ValueError(f"{name} must be finite, got {v!r}")
         f = self.fdm
         f.reset_to_initial_conditions(0)
-        # JSBSim's initial-condition setters start from the IC object's previous values; a
-        # canonical file first keeps what the last flight leaves behind to rounding level.
+        # JSBSim's initial-condition setters start from the IC object's previous values and
+        # derive the wind as airspeed minus ground velocity; loading a canonical IC at rest
+        # first makes every reset bit-for-bit the same whatever the instance flew before.
         if not f.get_ic().load(str(CANONICAL_IC), False):
             raise RuntimeError(f"JSBSim could not load {CANONICAL_IC}")
         ic = {

@@ -1,15 +1,20 @@
 <?xml version="1.0"?>
-<!-- Canonical initial condition of the nnfc-gym F/A-18. The plant loads it before every reset so
-     that JSBSim's initial-condition object starts from the same state whatever it flew before;
-     the requested condition is then set on top of it (nnfc_gym.plant.f18). -->
-<initialize name="reset00">
-  <latitude unit="DEG"> 0.0 </latitude>
-  <longitude unit="DEG"> 0.0 </longitude>
-  <altitude unit="FT"> 10000.0 </altitude>
-  <vt unit="FT/SEC"> 650.0 </vt>
-  <alpha unit="DEG"> 0.0 </alpha>
-  <beta unit="DEG"> 0.0 </beta>
-  <gamma unit="DEG"> 0.0 </gamma>
-  <phi unit="DEG"> 0.0 </phi>
-  <psi unit="DEG"> 0.0 </psi>
+<!-- Canonical initial condition of the nnfc-gym F/A-18, at rest in still air. The plant loads
+     it before every initial condition it sets: JSBSim's FGInitialCondition updates its state
+     incrementally and derives the wind as airspeed minus ground velocity, so without it the
+     rounding of one reset (and, away from heading 0, a spurious wind) carries into the next.
+     From this fixed state every reset is bit-for-bit the same whatever the instance flew. -->
+<initialize name="reset00" version="2.0">
+  <position frame="ECEF">
+    <latitude unit="DEG" type="geodetic"> 0.0 </latitude>
+    <longitude unit="DEG"> 0.0 </longitude>
+    <altitudeMSL unit="FT"> 10000.0 </altitudeMSL>
+  </position>
+  <orientation unit="DEG" frame="LOCAL">
+    <roll> 0.0 </roll> <pitch> 0.0 </pitch> <yaw> 0.0 </yaw>
+  </orientation>
+  <velocity unit="FT/SEC" frame="BODY"> <x> 0.0 </x> <y> 0.0 </y> <z> 0.0 </z> </velocity>
+  <attitude_rate unit="RAD/SEC" frame="BODY">
+    <roll> 0.0 </roll> <pitch> 0.0 </pitch> <yaw> 0.0 </yaw>
+  </attitude_rate>
 </initialize>
