@@ -1,2 +1,82 @@
-"""Controllers for the F/A-18 env: the paper's NN1+NN2 CAS and baselines, behind one
-Stable-Baselines3-style ``predict(observation, state, episode_start, deterministic)``."""
+"""Controllers for the F/A-18 env behind one Stable-Baselines3-style interface.
+
+``agents.make(name, **options)`` returns a policy with ``predict(observation, state=None,
+episode_start=None, deterministic=True) -> (action, state)`` and ``reset()``
+(:class:`agents.policy.Policy`). ``agents.available()`` lists the names with one-line
+descriptions.
+
+- ``nn1+nn2``: Kim & Calise's CAS with the off-line inverse NN1 and the on-line network NN2;
+- ``nn1``: the same with NN2 switched off;
+- ``ndi``: the same CAS with the exact inversion of the plant model each step (the paper's
+  near-exact reference).
+
+Options: ``dt_s`` (the env's control step, s; default 0.0058), ``cas`` (a
+:class:`agents.cas.CASConfig` or a dict of its fields), ``nn2`` (an
+:class:`agents.nn2.NN2Config` or a dict), ``exact_alongside`` (bool).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+from typing import Any
+
+from agents.policy import Policy
+
+_DESCRIPTIONS = {
+    "nn1+nn2": "Kim & Calise CAS: off-line NN1 inverse + on-line adaptive NN2 (the paper)",
+    "nn1": "Kim & Calise CAS with the off-line NN1 inverse only (NN2 off)",
+    "ndi": "the same CAS with the exact model inversion each step (the paper's reference)",
+}
+
+
+def _feedback_linearizing(name: str, inverse: str, adapt: bool) -> Callable[..., Policy]:
+    def build(**options: Any) -> Policy:
+        from agents.cas import CASConfig
+        from agents.fl_policy import FeedbackLinearizingPolicy, FLConfig
+        from agents.nn2 import NN2Config
+
+        cas = options.pop("cas", None)
+        cas = cas if isinstance(cas, CASConfig) else CASConfig(**(cas or {}))
+        if "dt_s" in options:
+            cas = replace(cas, dt_s=float(options.pop("dt_s")))
+        nn2 = options.pop("nn2", None)
+        nn2 = nn2 if isinstance(nn2, NN2Config) else NN2Config(**(nn2 or {}))
+        exact = bool(options.pop("exact_alongside", True))
+        if options:
+            raise TypeError(f"agent {name!r}: unknown options {sorted(options)}")
+        cfg = FLConfig(inverse=inverse, adapt=adapt, cas=cas, nn2=nn2, exact_alongside=exact)
+        return FeedbackLinearizingPolicy(name, cfg)
+
+    return build
+
+
+_REGISTRY: dict[str, Callable[..., Policy]] = {
+    "nn1+nn2": _feedback_linearizing("nn1+nn2", "nn1", True),
+    "nn1": _feedback_linearizing("nn1", "nn1", False),
+    "ndi": _feedback_linearizing("ndi", "exact", False),
+}
+
+
+def register(name: str, factory: Callable[..., Policy], description: str) -> None:
+    """Add an agent factory under ``name`` (e.g. from a baselines module)."""
+    _REGISTRY[name] = factory
+    _DESCRIPTIONS[name] = description
+
+
+def available() -> list[tuple[str, str]]:
+    """(name, one-line description) of every registered agent."""
+    return [(n, _DESCRIPTIONS[n]) for n in _REGISTRY]
+
+
+def make(name: str, **options: Any) -> Policy:
+    """Build the agent registered as ``name`` with its options."""
+    try:
+        factory = _REGISTRY[name]
+    except KeyError:
+        known = ", ".join(_REGISTRY)
+        raise ValueError(f"unknown agent {name!r}; available: {known}") from None
+    return factory(**options)
+
+
+__all__ = ["Policy", "available", "make", "register"]

@@ -1,0 +1,56 @@
+"""Exact (model-based) inversion: the deflections that produce given moment coefficients.
+
+The reference the paper compares NN1 against (its Ref. 15, "near exact inversion"). Every
+control term of the aircraft model is linear in deflection, so at a flight state the moment
+coefficients about the CG are ``C(d) = C0 + B d`` with ``d = (left stab, right stab, rudder)``
+(deg); one batched evaluation of :class:`~nnfc_gym.plant.F18Model` gives ``C0`` and ``B`` and
+the inverse is a 3x3 solve, the exact Newton step (one step is exact for a linear map).
+It is "near" exact only because alpha-dot, which the observation lacks, is taken as zero, and
+the thrust moment assumes the engines at the CAS's throttle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from nnfc_gym.plant import F18Model
+
+_UNIT = np.array(
+    [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+)  # zero deflection, then one degree of each surface
+
+
+def control_linearization(
+    model: F18Model,
+    *,
+    alpha_deg: float,
+    beta_deg: float,
+    mach: float,
+    p_rad_s: float,
+    q_rad_s: float,
+    r_rad_s: float,
+    qbar_psf: float,
+    vt_fps: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(C0 (3,), B (3, 3))``: moment coefficients about the CG (roll, pitch, yaw) at zero
+    deflection and their derivatives per degree of (left stab, right stab, rudder)."""
+    r = model.aero(
+        alpha_deg=alpha_deg,
+        beta_deg=beta_deg,
+        mach=mach,
+        p_rad_s=p_rad_s,
+        q_rad_s=q_rad_s,
+        r_rad_s=r_rad_s,
+        left_stab_deg=_UNIT[:, 0],
+        right_stab_deg=_UNIT[:, 1],
+        rudder_deg=_UNIT[:, 2],
+        qbar_psf=qbar_psf,
+        vt_fps=vt_fps,
+    )
+    c = r.coeff_moment_cg
+    return c[0], (c[1:] - c[0]).T
+
+
+def exact_deflections(c0: np.ndarray, b: np.ndarray, c_required: np.ndarray) -> np.ndarray:
+    """Deflections (deg; left stab, right stab, rudder) with ``C0 + B d = C_required``."""
+    return np.linalg.solve(b, np.asarray(c_required, dtype=float) - c0)
