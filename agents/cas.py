@@ -40,6 +40,8 @@ import numpy as np
 
 from agents.gains import AttitudeLoopGains, first_order_time_constant
 from nnfc_gym.plant import F18Model, flight_condition
+from nnfc_gym.plant.atmosphere import sound_speed_fps
+from nnfc_gym.plant.xmlfunc import interp2_scalar
 
 G_FPS2 = 32.174049
 D2R = math.pi / 180.0
@@ -82,11 +84,14 @@ def body_accel_from_euler_accel(
     xddot: np.ndarray, omega: np.ndarray, phi_rad: float, theta_rad: float
 ) -> np.ndarray:
     """Body angular accelerations ``w' = T^-1 (x'' - T' w)`` (rad/s^2) for Euler-angle
-    accelerations ``x''`` at body rates ``w`` (rad/s)."""
+    accelerations ``x''`` at body rates ``w`` (rad/s); ``T^-1`` in closed form."""
     t = euler_rate_matrix(phi_rad, theta_rad)
     xdot = t @ omega
     tdot = euler_rate_matrix_dot(phi_rad, theta_rad, xdot[0], xdot[1])
-    return np.linalg.solve(t, xddot - tdot @ omega)
+    a = xddot - tdot @ omega
+    sp, cp = math.sin(phi_rad), math.cos(phi_rad)
+    st, ct = math.sin(theta_rad), math.cos(theta_rad)
+    return np.array([a[0] - st * a[2], cp * a[1] + sp * ct * a[2], -sp * a[1] + cp * ct * a[2]])
 
 
 def cascade_settling_time(tau1: float, tau2: float, band: float = 0.01) -> float:
@@ -138,6 +143,12 @@ class CASConfig:
     nz_pi_bandwidth_rad_s: float = 0.8
     beta_gain: float = 1.5
     xddot_filter_s: float = 0.05
+    alpha_limit_deg: float = 22.0
+    """Angle-of-attack limiter: the nz command is capped at the load factor the wing gives at
+    this alpha (``qbar S CL(alpha_limit, M) / W``), as fighter CASs limit AOA; inside NN1's
+    training range (alpha <= 25 deg) and below the HARV lift peak (38 deg)."""
+    hedge_recovery_rad_s: float = 2.0
+    """Bandwidth at which a hedged attitude reference rejoins the CAS command (rad/s)."""
     throttle: float = 1.0
     """Assumed throttle (0..1) for the thrust moment in the inversion (the paper's maneuvers
     are flown at full throttle)."""
@@ -169,7 +180,7 @@ def signals_from_observation(obs: np.ndarray, index: dict[str, int]) -> Signals:
     o = np.asarray(obs, dtype=float)
     mach = float(o[index["mach"]])
     h = float(o[index["altitude_ft"]])
-    vt, _ = flight_condition(mach, h)
+    vt = mach * sound_speed_fps(h)
     return Signals(
         p_cmd=float(o[index["p_cmd_deg_s"]]) * D2R,
         nz_cmd=float(o[index["nz_cmd_g"]]),
@@ -207,13 +218,20 @@ class LiftSlopeTable:
         cl = r.cl_cd_cy[..., 0]
         self.cl_alpha = np.gradient(cl, np.radians(self.alpha_deg), axis=0)
         self.s_over_w = model.wing_area_ft2 / model.weight_lbf
+        self._rows, self._cols = self.alpha_deg.tolist(), self.mach.tolist()
+        self._data = self.cl_alpha.tolist()
+        self._cl = cl.tolist()
+
+    def nz_at_alpha(self, alpha_deg: float, mach: float, qbar_psf: float) -> float:
+        """Load factor (g) of the zero-deflection lift at ``alpha_deg``."""
+        return (
+            qbar_psf
+            * self.s_over_w
+            * interp2_scalar(alpha_deg, mach, self._rows, self._cols, self._cl)
+        )
 
     def z_alpha(self, alpha_rad: float, mach: float, qbar_psf: float) -> float:
-        from nnfc_gym.plant.xmlfunc import interp2
-
-        cla = float(
-            interp2(math.degrees(alpha_rad), mach, self.alpha_deg, self.mach, self.cl_alpha)
-        )
+        cla = interp2_scalar(math.degrees(alpha_rad), mach, self._rows, self._cols, self._data)
         return max(qbar_psf * self.s_over_w * max(cla, 0.5), 0.5)
 
 
@@ -239,6 +257,24 @@ class CommandAugmentation:
         self.psi_prev = 0.0
         self.psi_turns = 0.0
         self.omega_c = np.zeros(3)
+        self.h = np.zeros(3)
+        self.h_dot = np.zeros(3)
+        self.nu_h = np.zeros(3)
+        self._h_ddot = np.zeros(3)
+
+    def hedge(self, nu_h: np.ndarray) -> None:
+        """Pseudo-control hedging (Johnson & Calise): slow the attitude reference by the
+        Euler-angle acceleration ``nu_h`` (rad/s^2) the surfaces could not deliver this step,
+        so neither the PD loops nor NN2 chase what the actuators cannot do. The offset of the
+        hedged reference from the CAS command obeys ``h'' = -k1 h' - k0 h - nu_h`` and returns
+        to zero (double pole at ``hedge_recovery_rad_s``) once the actuators catch up."""
+        w = self.config.hedge_recovery_rad_s
+        dt = self.config.dt_s
+        self.nu_h = np.asarray(nu_h, dtype=float)
+        h_ddot = -2.0 * w * self.h_dot - w * w * self.h - self.nu_h
+        self.h_dot = self.h_dot + h_ddot * dt
+        self.h = self.h + self.h_dot * dt
+        self._h_ddot = h_ddot
 
     def attitude(self, s: Signals) -> np.ndarray:
         """Euler angles (rad) with psi unwrapped along the episode."""
@@ -267,8 +303,9 @@ class CommandAugmentation:
             self.nz_d = s.nz
             self.omega_cf = s.omega.copy()
         v = max(s.vt_fps, 50.0)
-        # Outer loop: nz reference model and PI, coordination, rate prefilter.
-        nz_dot_m = (s.nz_cmd - self.nz_m) / self.tau_nz
+        # Outer loop: AOA limiter, nz reference model and PI, coordination, rate prefilter.
+        nz_cmd = min(s.nz_cmd, self.lift.nz_at_alpha(cfg.alpha_limit_deg, s.mach, s.qbar_psf))
+        nz_dot_m = (nz_cmd - self.nz_m) / self.tau_nz
         self.nz_m += nz_dot_m * dt
         z_alpha = self.lift.z_alpha(s.alpha, s.mach, s.qbar_psf)
         self.nz_d += (self.nz_m - self.nz_d) * dt / (cfg.nz_lag_s + dt)
@@ -294,4 +331,6 @@ class CommandAugmentation:
         self.xddot_c += (xddot_raw - self.xddot_c) * dt / (cfg.xddot_filter_s + dt)
         self.xdot_c = xdot_c
         self.x_c = self.x_c + xdot_c * dt
-        return x, self.x_c, self.xdot_c, self.xddot_c
+        if not self.h.any() and not self.h_dot.any():
+            return x, self.x_c, self.xdot_c, self.xddot_c
+        return x, self.x_c + self.h, self.xdot_c + self.h_dot, self.xddot_c + self._h_ddot

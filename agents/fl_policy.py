@@ -34,12 +34,49 @@ from agents.ndi import control_linearization, exact_deflections
 from agents.nn1 import NN1
 from agents.nn2 import NN2, NN2Config
 from nnfc_gym.env import ACTION_SURFACES, OBS_FIELDS
-from nnfc_gym.plant import SURFACE_LIMITS_DEG, F18Model
+from nnfc_gym.plant import SURFACE_LIMITS_DEG, SURFACE_RATE_LIMITS_DEG_S, F18Model, flight_condition
 
 _IDX = {name: i for i, name in enumerate(OBS_FIELDS)}
 _TRAVEL = np.array([SURFACE_LIMITS_DEG[s] for s in ACTION_SURFACES])
 _CENTER = _TRAVEL.mean(axis=1)
 _HALF = (_TRAVEL[:, 1] - _TRAVEL[:, 0]) / 2.0
+STAB_LAG_RAD_S = 30.0
+RUDDER_LAG_RAD_S = 40.0
+"""Bandwidths of the plant's actuators (``systems/f18-fcs.xml``), for hedging."""
+_ACT_IDX = [_IDX["left_stab_deg"], _IDX["right_stab_deg"], _IDX["rudder_deg"]]
+
+
+class ControlDerivativeTable:
+    """Moment-coefficient derivatives about the CG per degree of (left stab, right stab,
+    rudder), tabulated over alpha -14..40 deg and Mach 0.1..1.6 from the model (zero rates
+    and sideslip) and interpolated per step; a cheap stand-in for the exact linearization
+    where only the hedge needs it."""
+
+    def __init__(self, model: F18Model):
+        self.alpha = np.arange(-14.0, 40.5, 2.0)
+        self.mach = np.arange(0.1, 1.61, 0.05)
+        a, mm = np.meshgrid(self.alpha, self.mach, indexing="ij")
+        vt, qbar = flight_condition(mm, 10000.0)
+        unit = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+        r = model.aero(
+            alpha_deg=a[..., None], beta_deg=0.0, mach=mm[..., None], p_rad_s=0.0, q_rad_s=0.0,
+            r_rad_s=0.0, left_stab_deg=unit[:, 0], right_stab_deg=unit[:, 1],
+            rudder_deg=unit[:, 2], qbar_psf=qbar[..., None], vt_fps=vt[..., None],
+        )  # fmt: skip
+        c = r.coeff_moment_cg  # (na, nm, 4, 3)
+        self.table = np.swapaxes(c[:, :, 1:, :] - c[:, :, :1, :], -1, -2)  # (na, nm, 3, 3)
+
+    def b(self, alpha_deg: float, mach: float) -> np.ndarray:
+        """(3, 3) derivatives at one condition (bilinear, clamped)."""
+        al, ma = self.alpha, self.mach
+        fa = min(max((alpha_deg - al[0]) / (al[1] - al[0]), 0.0), len(al) - 1.000001)
+        fm = min(max((mach - ma[0]) / (ma[1] - ma[0]), 0.0), len(ma) - 1.000001)
+        i, j = int(fa), int(fm)
+        u, v = fa - i, fm - j
+        t = self.table
+        return (1 - u) * ((1 - v) * t[i, j] + v * t[i, j + 1]) + u * (
+            (1 - v) * t[i + 1, j] + v * t[i + 1, j + 1]
+        )
 
 
 @dataclass(frozen=True)
@@ -52,6 +89,10 @@ class FLConfig:
     nn2: NN2Config = field(default_factory=NN2Config)
     exact_alongside: bool = True
     """Also compute the exact inversion of ``v`` each step (diagnostics, Figs. 8-9)."""
+    hedging: bool = True
+    """Pseudo-control hedging (beyond the paper; Johnson & Calise 2000): the part of the
+    pseudo-control the rate- and position-limited actuators cannot deliver in a step is taken
+    out of the attitude reference (:meth:`agents.cas.CommandAugmentation.hedge`)."""
 
 
 class FeedbackLinearizingPolicy:
@@ -74,9 +115,33 @@ class FeedbackLinearizingPolicy:
         self.kp, self.kd = np.asarray(gains.kp, float), np.asarray(gains.kd, float)
         self.nn2 = NN2(self.config.nn2) if self.config.adapt else None
         self.diagnostics: dict[str, Any] = {}
+        m = self.model
+        self._j = m.inertia_slug_ft2
+        self._j_inv = np.linalg.inv(self._j)
+        dt = self.config.cas.dt_s
+        lags = np.array([STAB_LAG_RAD_S, STAB_LAG_RAD_S, RUDDER_LAG_RAD_S])
+        self._lag_dt = 1.0 - np.exp(-lags * dt)
+        self._rate_dt = np.array([SURFACE_RATE_LIMITS_DEG_S[a] for a in ACTION_SURFACES]) * dt
+        self.controls = ControlDerivativeTable(m)
+        # Thrust along body x split on the nozzles: moment = T * (0, mean z, -mean y) (lbf ft).
+        arm = m.nozzles_from_cg_ft.mean(axis=0)
+        self._thrust_arm = np.array([0.0, arm[2], -arm[1]])
+        self._ref = np.array([m.span_ft, m.chord_ft, m.span_ft]) * m.wing_area_ft2
+        self._thrust_key = (math.nan, math.nan)
+        self._thrust = 0.0
         self.reset()
 
+    def _thrust_at(self, mach: float, altitude_ft: float) -> float:
+        """Thrust (lbf) at the CAS's throttle, refreshed when Mach or altitude have moved by
+        more than 0.002 or 20 ft (it varies slowly; the table lookup is the costly part)."""
+        km, kh = self._thrust_key
+        if not (abs(mach - km) <= 0.002 and abs(altitude_ft - kh) <= 20.0):
+            self._thrust = float(self.model.thrust_lbf(mach, altitude_ft, self.config.cas.throttle))
+            self._thrust_key = (mach, altitude_ft)
+        return self._thrust
+
     def reset(self) -> None:
+        self._thrust_key = (math.nan, math.nan)
         self.cas.reset()
         if self.nn2 is not None:
             self.nn2.reset()
@@ -119,11 +184,19 @@ class FeedbackLinearizingPolicy:
             u_ad, beta, nn2_info = np.zeros(3), None, None
         u = v - u_ad
         p, q, r = s.omega
-        thrust = float(m.thrust_lbf(s.mach, s.altitude_ft, cfg.cas.throttle))
+        thrust_moment = self._thrust_arm * self._thrust_at(s.mach, s.altitude_ft)
+        w = s.omega
+        jw = self._j @ w
+        gyro = np.array(
+            [w[1] * jw[2] - w[2] * jw[1], w[2] * jw[0] - w[0] * jw[2], w[0] * jw[1] - w[1] * jw[0]]
+        )
+        qs_ref = s.qbar_psf * self._ref
 
         def required(pseudo: np.ndarray) -> np.ndarray:
-            wdot = body_accel_from_euler_accel(pseudo, s.omega, x[0], x[1])
-            return m.required_moment_coefficients(wdot, p, q, r, s.qbar_psf, thrust)
+            """Moment coefficients about the CG for Euler-angle accelerations ``pseudo``
+            (Euler's equations, as ``F18Model.required_moment_coefficients``)."""
+            wdot = body_accel_from_euler_accel(pseudo, w, x[0], x[1])
+            return (self._j @ wdot + gyro - thrust_moment) / qs_ref
 
         c_req = required(u)
         exact = None
@@ -136,14 +209,21 @@ class FeedbackLinearizingPolicy:
             exact = exact_deflections(*lin, required(v) if self.nn2 is not None else c_req)
         nn1_d = None
         if cfg.inverse == "nn1":
-            nn1_d = self.nn1.deflections(
-                alpha_deg=math.degrees(s.alpha), mach=s.mach, altitude_ft=s.altitude_ft,
-                p_rad_s=p, q_rad_s=q, r_rad_s=r, c_required=c_req,
-            )  # fmt: skip
+            nn1_d = self.nn1.deflections_one(
+                math.degrees(s.alpha), s.mach, s.altitude_ft, p, q, r, c_req
+            )
             d = nn1_d
         else:
             d = exact_deflections(*lin, c_req)
-        d = np.clip(d, _TRAVEL[:, 0], _TRAVEL[:, 1])
+        d_des = d
+        d = np.minimum(np.maximum(d, _TRAVEL[:, 0]), _TRAVEL[:, 1])
+        if cfg.hedging:
+            act = obs[_ACT_IDX]
+            step = np.minimum(np.maximum((d - act) * self._lag_dt, -self._rate_dt), self._rate_dt)
+            shortfall = d_des - (act + step)  # deg the surfaces will not reach this step
+            b = lin[1] if lin is not None else self.controls.b(math.degrees(s.alpha), s.mach)
+            dm = qs_ref * (b @ shortfall)  # lbf ft
+            self.cas.hedge(euler_rate_matrix(x[0], x[1]) @ (self._j_inv @ dm))
         if self.nn2 is not None:
             self.nn2.update(cfg.cas.dt_s, e, e_dot, beta, self.kp, self.kd)
         self.diagnostics = {

@@ -133,6 +133,28 @@ class NN1:
         dr = np.einsum("...i,ij,...j->...", lat, self.z, phi)
         return np.stack([de, dt, dr], axis=-1)
 
+    def deflections_one(
+        self, alpha_deg: float, mach: float, altitude_ft: float, p_rad_s: float,
+        q_rad_s: float, r_rad_s: float, c_required: np.ndarray,
+    ) -> np.ndarray:  # fmt: skip
+        """:meth:`deflections` at one state, in plain floats (the per-step path; equal to the
+        batched result to rounding, tested)."""
+        ca, cm = self._centres[:, 0], self._centres[:, 1]
+        da = (alpha_deg - ca) / self._widths[:, 0]
+        dm = (mach - cm) / self._widths[:, 1]
+        phi = np.empty(len(ca) + 1)
+        phi[:-1] = np.exp(-0.5 * (da * da + dm * dm))
+        phi[-1] = 1.0
+        h = altitude_ft * self._inv_h
+        cl, cmq, cn = (float(v) for v in np.asarray(c_required, float) * self._inv_c)
+        q, p, r = q_rad_s, p_rad_s, r_rad_s
+        lon = np.array([1.0, h, q, cmq, h * cmq, q * q, q * cmq, cmq * cmq])
+        lat = np.array([1.0, h, p, r, cl, cn, h * p, h * r, h * cl, h * cn])
+        de = float(lon @ (self.x @ phi))
+        dt = float(lat @ (self.y @ phi))
+        dr = float(lat @ (self.z @ phi))
+        return np.array([de + dt, de - dt, dr])
+
     def deflections(self, **kw) -> np.ndarray:
         """(left stab, right stab, rudder) (deg, (..., 3)); same arguments as :meth:`effective`."""
         e = self.effective(**kw)
