@@ -6,6 +6,9 @@ test holds it to JSBSim's own atmosphere.
 
 from __future__ import annotations
 
+import math
+from bisect import bisect_right
+
 import numpy as np
 
 EARTH_RADIUS_FT = 20855531.5  # JSBSim FGStandardAtmosphere: geometric to geopotential altitude
@@ -63,3 +66,17 @@ def flight_condition(
     _, _, rho, a = standard_atmosphere(altitude_ft)
     vt = np.asarray(mach, dtype=float) * a
     return vt, 0.5 * rho * vt * vt
+
+
+_H_LIST = _H.tolist()
+_LAPSE_LIST = _LAPSE.tolist()
+_TB_LIST = _TB.tolist()
+
+
+def sound_speed_fps(altitude_ft: float) -> float:
+    """Speed of sound (ft/s) at one geometric altitude (ft), in plain floats (the per-step
+    path of the controllers; equal to :func:`standard_atmosphere`'s to rounding)."""
+    hg = altitude_ft * EARTH_RADIUS_FT / (EARTH_RADIUS_FT + altitude_ft)
+    i = min(max(bisect_right(_H_LIST, hg) - 1, 0), len(_H_LIST) - 1)
+    temp = _TB_LIST[i] + _LAPSE_LIST[i] * (hg - _H_LIST[i])
+    return math.sqrt(GAMMA * R_AIR * temp)

@@ -12,6 +12,7 @@ mis-evaluated.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from bisect import bisect_right
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
@@ -40,6 +41,22 @@ def interp2(
     d10 = data[i + 1, j]
     d11 = data[i + 1, j + 1]
     return (d00 + fc * (d01 - d00)) * (1.0 - fr) + (d10 + fc * (d11 - d10)) * fr
+
+
+def interp2_scalar(r: float, c: float, rp, cp, data) -> float:
+    """:func:`interp2` for one point, in plain floats (``rp``, ``cp`` sorted sequences,
+    ``data`` a nested sequence or 2-D array): for per-step use, an order of magnitude
+    cheaper than the numpy path."""
+    r = min(max(r, rp[0]), rp[-1])
+    c = min(max(c, cp[0]), cp[-1])
+    i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
+    j = min(max(bisect_right(cp, c) - 1, 0), len(cp) - 2)
+    fr = (r - rp[i]) / (rp[i + 1] - rp[i])
+    fc = (c - cp[j]) / (cp[j + 1] - cp[j])
+    d0, d1 = data[i], data[i + 1]
+    a = d0[j] + fc * (d0[j + 1] - d0[j])
+    b = d1[j] + fc * (d1[j + 1] - d1[j])
+    return float(a + fr * (b - a))
 
 
 @dataclass(frozen=True)
