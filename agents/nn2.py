@@ -170,9 +170,12 @@ class NN2Config:
     Fixed point (Eq. 16): at most ``fixed_point_iterations`` Newton steps, stop when
     ``|u_ad - w^T beta(v - u_ad)| <= fixed_point_tol`` (rad/s^2).
 
-    Default ``gamma``: with the paper's attitude gains (kp = 76.6, kd = 12.4) ``s`` is small
-    (``s ~ 0.0065 e + 0.041 e_dot``), so ``gamma ~ 1e3`` is needed for adaptation on a
-    time scale of about a second; tune per application.
+    Default ``gamma`` = 100: with the paper's attitude gains (kp = 76.6, kd = 12.4) ``s`` is
+    small (``s ~ 0.0065 e + 0.041 e_dot``). On the F/A-18 high-g turns (with the CAS's
+    pseudo-control hedging) 100 is stable on every member of ``high-g-turn-grid`` and recovers
+    the 5 g response after a 30% left-stabilator loss (nz 1% settling 2.6 s against 10.9 s
+    without NN2), while 300 and 1000 diverge (the Eq. 16 fixed point folds); tune per
+    application.
     """
 
     mach_centres: tuple[float, ...] = MACH_CENTRES
@@ -183,7 +186,7 @@ class NN2Config:
     u_max_power: int = 3
     altitude_scale_ft: float = 40000.0
     u_scale: tuple[float, float, float] = (5.0, 2.0, 1.0)
-    gamma: tuple[float, float, float] = (1000.0, 1000.0, 1000.0)
+    gamma: tuple[float, float, float] = (100.0, 100.0, 100.0)
     dead_zone: tuple[float, float, float] = (0.0, 0.0, 0.0)
     sigma: tuple[float, float, float] = (0.0, 0.0, 0.0)
     w_max: tuple[float, float, float] | None = None

@@ -413,7 +413,7 @@ def _three_channel_loop(nn: NN2 | None, t_end: float = 40.0, dt: float = 0.01) -
 
 def test_nn2_class_cancels_inversion_error_on_three_channels() -> None:
     off = _three_channel_loop(None)
-    nn = NN2(NN2Config())
+    nn = NN2(NN2Config(gamma=1000.0))  # the synthetic loop adapts on a 1 s scale at 1e3
     on = _three_channel_loop(nn)
     tail = slice(-1000, None)
     rms_off = np.sqrt(np.mean(off[tail] ** 2, axis=0))
