@@ -215,6 +215,11 @@ class FeedbackLinearizingPolicy:
             d = nn1_d
         else:
             d = exact_deflections(*lin, c_req)
+        if not np.all(np.isfinite(d)):
+            raise FloatingPointError(
+                f"{self.name}: non-finite deflections {d} (inverse diverged at Mach "
+                f"{s.mach:.3f}, alpha {math.degrees(s.alpha):.1f} deg)"
+            )
         d_des = d
         d = np.minimum(np.maximum(d, _TRAVEL[:, 0]), _TRAVEL[:, 1])
         if cfg.hedging:
