@@ -135,7 +135,7 @@ class CASConfig:
     attitude_settling_s: float = 0.8
     attitude_damping: float = 0.707
     nz_settling_s: float = 2.4
-    rate_prefilter_s: tuple[float, float, float] = (0.03, 0.2, 0.2)
+    rate_prefilter_s: tuple[float, float, float] = (0.1, 0.2, 0.2)
     nz_lag_s: float = 0.3
     """Expected lag (s) of nz behind the pitch-rate command (prefilter plus attitude loop):
     the PI compares nz with the reference delayed by it, and the reference model's time
