@@ -8,7 +8,9 @@ descriptions.
 - ``nn1+nn2``: Kim & Calise's CAS with the off-line inverse NN1 and the on-line network NN2;
 - ``nn1``: the same with NN2 switched off;
 - ``ndi``: the same CAS with the exact inversion of the plant model each step (the paper's
-  near-exact reference).
+  near-exact reference);
+- ``gain-scheduled``: a classical linear CAS (LQR with integral action designed on JSBSim
+  linearizations over a Mach x altitude grid, gains interpolated), :mod:`agents.gain_scheduled`.
 
 Options: ``dt_s`` (the env's control step, s; default 0.0058), ``cas`` (a
 :class:`agents.cas.CASConfig` or a dict of its fields), ``nn2`` (an
@@ -27,6 +29,8 @@ _DESCRIPTIONS = {
     "nn1+nn2": "Kim & Calise CAS: off-line NN1 inverse + on-line adaptive NN2 (the paper)",
     "nn1": "Kim & Calise CAS with the off-line NN1 inverse only (NN2 off)",
     "ndi": "the same CAS with the exact model inversion each step (the paper's reference)",
+    "gain-scheduled": "classical CAS: LQR with integral action on JSBSim linearizations, "
+    "gains scheduled in Mach and altitude",
 }
 
 
@@ -51,10 +55,17 @@ def _feedback_linearizing(name: str, inverse: str, adapt: bool) -> Callable[...,
     return build
 
 
+def _gain_scheduled(**options: Any) -> Policy:
+    from agents.gain_scheduled import make_gain_scheduled
+
+    return make_gain_scheduled(**options)
+
+
 _REGISTRY: dict[str, Callable[..., Policy]] = {
     "nn1+nn2": _feedback_linearizing("nn1+nn2", "nn1", True),
     "nn1": _feedback_linearizing("nn1", "nn1", False),
     "ndi": _feedback_linearizing("ndi", "exact", False),
+    "gain-scheduled": _gain_scheduled,
 }
 
 

@@ -1,0 +1,520 @@
+"""Bench outputs: atomic file writes, results.json / results.csv / summary.md, run time
+histories (npz) and the paper-reproduction report.
+
+Every file is written whole: to a temporary file in the target folder, then ``os.replace``d
+onto its name, so a reader (or a re-run into the same folder) never sees a half-written file.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from nnfc_gym.bench.runner import METRIC_KEYS
+
+__all__ = [
+    "PAPER_SETTLING_S",
+    "atomic_open",
+    "atomic_write",
+    "paper_report",
+    "summary_markdown",
+    "write_npz",
+    "write_results",
+]
+
+PAPER_SETTLING_S = 2.4
+"""The paper's 1 % settling time of the nz response (s), the CAS outer loop's design value."""
+GRID_ID = "high-g-turn-grid"
+
+
+# ----------------------------------------------------------------------------- atomic writes
+@contextlib.contextmanager
+def atomic_open(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO[Any]]:
+    """Open a temporary file next to ``path`` for writing (``mode`` ``"w"`` text, ``"wb"``
+    binary); on a clean exit it replaces ``path``, on an exception it is removed."""
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode must be 'w' or 'wb', got {mode!r}")
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        kwargs: dict[str, Any] = {"encoding": "utf-8", "newline": ""} if mode == "w" else {}
+        with os.fdopen(fd, mode, **kwargs) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write(path: str | os.PathLike[str], data: str | bytes) -> None:
+    """Write ``data`` (text as UTF-8, or bytes) to ``path`` atomically."""
+    with atomic_open(path, "wb" if isinstance(data, bytes) else "w") as fh:
+        fh.write(data)
+
+
+def write_npz(path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray]) -> None:
+    """``np.savez_compressed`` of ``arrays`` to ``path``, atomically."""
+    with atomic_open(path, "wb") as fh:
+        np.savez_compressed(fh, **arrays)
+
+
+# ----------------------------------------------------------------------------- results files
+def _clean(x: Any) -> Any:
+    """JSON-safe copy: numpy scalars to Python, NaN/inf to None."""
+    if isinstance(x, Mapping):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_clean(v) for v in x]
+    if isinstance(x, bool | np.bool_):
+        return bool(x)
+    if isinstance(x, int | np.integer):
+        return int(x)
+    if isinstance(x, float | np.floating):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    return x
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        a = abs(v)
+        if a >= 100:
+            return f"{v:.0f}"
+        if a >= 1:
+            return f"{v:.2f}"
+        return f"{v:.3g}"
+    return str(v).replace("|", "\\|")
+
+
+_SUMMARY_COLUMNS = (
+    ("stable", "stable"),
+    ("end_reason", "end"),
+    ("duration_s", "t end (s)"),
+    ("rms_p_error_deg_s", "RMS p err (deg/s)"),
+    ("rms_p_error_roll_deg_s", "RMS p err roll (deg/s)"),
+    ("rms_nz_error_g", "RMS nz err (g)"),
+    ("max_abs_beta_deg", "max abs beta (deg)"),
+    ("nz_overshoot_pct", "nz overshoot (%)"),
+    ("nz_settling_time_s", "nz 1% settling (s)"),
+    ("rms_left_stab_inversion_error_deg", "RMS left-stab inv. err (deg)"),
+    ("rms_surface_rate_deg_s", "RMS surface rate (deg/s)"),
+    ("max_mach", "max Mach"),
+    ("final_mach", "final Mach"),
+    ("policy_us_per_step", "policy (us/step)"),
+)
+
+
+def summary_markdown(doc: Mapping[str, Any]) -> str:
+    """summary.md: one table row per run (agent x scenario) with its metrics."""
+    meta = doc["meta"]
+    lines = [
+        "# nnfc-bench summary",
+        "",
+        f"`{meta.get('command', '')}` on {meta.get('date', '')}: "
+        f"{meta.get('runs_done', len(doc['runs']))}/{meta.get('runs_total', len(doc['runs']))} "
+        f"runs, {_fmt(meta.get('wall_time_s'))} s wall time, {meta.get('workers')} workers"
+        + (" (interrupted)" if meta.get("interrupted") else "")
+        + ".",
+        "",
+        "`-`: not applicable (no nz step, no inversion diagnostics, no roll command) or not "
+        "reached (nz settling: not settled within the step's window, or the run ended first).",
+        "",
+        "| agent | scenario | seed | " + " | ".join(h for _, h in _SUMMARY_COLUMNS) + " |",
+        "|" + " --- |" * (3 + len(_SUMMARY_COLUMNS)),
+    ]
+    for run in doc["runs"]:
+        m = run["metrics"]
+        cells = [run["agent"], run["scenario"], str(run["seed"])]
+        cells += [_fmt(m.get(k)) for k, _ in _SUMMARY_COLUMNS]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def results_csv(doc: Mapping[str, Any]) -> str:
+    """results.csv: one row per run, ``agent, scenario, seed`` then the metrics (empty = null)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(["agent", "scenario", "seed", *METRIC_KEYS])
+    for run in doc["runs"]:
+        m = run["metrics"]
+        row = [run["agent"], run["scenario"], run["seed"]]
+        for k in METRIC_KEYS:
+            v = m.get(k)
+            row.append("" if v is None else (repr(v) if isinstance(v, float) else v))
+        w.writerow(row)
+    return buf.getvalue()
+
+
+def write_results(out_dir: str | os.PathLike[str], doc: Mapping[str, Any]) -> dict[str, Any]:
+    """Write results.json, results.csv and summary.md into ``out_dir``; returns the cleaned
+    document as written to results.json."""
+    out = Path(out_dir)
+    clean = _clean(doc)
+    atomic_write(out / "results.json", json.dumps(clean, indent=2, allow_nan=False) + "\n")
+    atomic_write(out / "results.csv", results_csv(clean))
+    atomic_write(out / "summary.md", summary_markdown(clean))
+    return clean
+
+
+# ----------------------------------------------------------------------------- paper report
+class _Runs:
+    """Metric look-up in a results document."""
+
+    def __init__(self, doc: Mapping[str, Any]):
+        self.by_key = {(r["agent"], r["scenario"]): r for r in doc["runs"]}
+
+    def m(self, agent: str, scenario: str) -> dict[str, Any] | None:
+        r = self.by_key.get((agent, scenario))
+        return None if r is None else r["metrics"]
+
+
+def _stab(m: Mapping[str, Any] | None) -> str:
+    if m is None:
+        return "not run"
+    if m["stable"]:
+        return "stable"
+    return f"departed: {m['end_reason']} at {_fmt(m['duration_s'])} s"
+
+
+def _combine(verdicts: Sequence[str]) -> str:
+    """'holds' if all hold, 'does not hold' if none holds even partly, else 'partly'."""
+    v = [x for x in verdicts if x != "not measured"]
+    if not v:
+        return "not measured"
+    if all(x == "holds" for x in v):
+        return "holds"
+    if all(x == "does not hold" for x in v):
+        return "does not hold"
+    return "partly"
+
+
+def _claim_grid(runs: _Runs, doc: Mapping[str, Any]) -> tuple[str, list[str]]:
+    initial: dict[str, Mapping[str, Any]] = {}
+    for r in doc["runs"]:
+        if r.get("grid") == GRID_ID and r["agent"] in ("nn1", "nn1+nn2"):
+            initial.setdefault(r["scenario"], r.get("initial") or {})
+    ids = sorted(
+        initial,
+        key=lambda s: (initial[s].get("altitude_ft") or 0.0, initial[s].get("mach") or 0.0),
+    )
+    out = [
+        "**Paper.** Over the grid of high-g turns (initial Mach 0.5-0.9 at 10,000 ft and "
+        "0.7-0.9 at 20,000 ft), the RMS error of the left-stabilator command against the "
+        "near-exact inversion computed alongside is an order of magnitude lower with NN1+NN2 "
+        "(Fig. 9) than with NN1 alone (Fig. 8), and NN2's errors are of short duration.",
+        "",
+        "**Measured.** RMS over each run of the applied left-stabilator command minus the exact "
+        "inversion of the same desired dynamics, clipped to the surface travel so that saturation "
+        "both would hit is not counted (`rms_left_stab_inversion_error_deg`); ratio = "
+        "nn1 / nn1+nn2. Rule: a member supports the claim when nn1+nn2 flies the whole "
+        "maneuver (`stable`) with ratio >= 10; the claim *holds* when every member does, "
+        "*partly* when nn1+nn2 is stable and lower than nn1 on at least half of them.",
+        "",
+    ]
+    if not ids:
+        out.append("Not measured: the grid was not run (`--quick`).")
+        return "not measured", out
+    out += [
+        "| member | M0 | h0 (ft) | nn1 RMS (deg) | nn1 run | nn1+nn2 RMS (deg) | nn1+nn2 run "
+        "| ratio | nn1 max Mach |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    n_order = n_lower = 0
+    for sid in ids:
+        a, b = runs.m("nn1", sid), runs.m("nn1+nn2", sid)
+        ra = None if a is None else a["rms_left_stab_inversion_error_deg"]
+        rb = None if b is None else b["rms_left_stab_inversion_error_deg"]
+        ratio = ra / rb if ra is not None and rb else None
+        stable_b = b is not None and b["stable"]
+        if stable_b and ratio is not None:
+            n_order += ratio >= 10
+            n_lower += ratio > 1
+        ini = initial[sid]
+        out.append(
+            f"| `{sid}` | {_fmt(ini.get('mach'))} | {_fmt(ini.get('altitude_ft'))} | "
+            f"{_fmt(ra)} | {_stab(a)} | {_fmt(rb)} | {_stab(b)} | {_fmt(ratio)} | "
+            f"{_fmt(None if a is None else a['max_mach'])} |"
+        )
+    n = len(ids)
+    if n_order == n:
+        verdict = "holds"
+    elif 2 * n_lower >= n:
+        verdict = "partly"
+    else:
+        verdict = "does not hold"
+    out += [
+        "",
+        f"nn1+nn2 stable with ratio >= 10 on {n_order} of {n} members; stable and lower than "
+        f"nn1 on {n_lower} of {n}.",
+    ]
+    return verdict, out
+
+
+def _claim_outside(runs: _Runs, nn1_mach: tuple[float, float] | None) -> tuple[str, list[str]]:
+    sid = "high-g-turn-outside"
+    a, b, c = runs.m("nn1", sid), runs.m("nn1+nn2", sid), runs.m("ndi", sid)
+    rng = "" if nn1_mach is None else f" (NN1 was trained over Mach {nn1_mach[0]}-{nn1_mach[1]})"
+    out = [
+        "**Paper.** Started at Mach 0.8 / 10,000 ft, outside NN1's training envelope, the "
+        "control with NN1 alone becomes unstable, while NN1+NN2 stays stable and tracks.",
+        "",
+        "**Measured** on `high-g-turn-outside`" + rng + ". Rule: *holds* when nn1+nn2 is "
+        "stable and nn1 departs; *partly* when both are stable but nn1's RMS nz error is at "
+        "least twice nn1+nn2's (degraded); otherwise *does not hold*.",
+        "",
+        "| agent | run | RMS nz err (g) | RMS p err (deg/s) | max abs beta (deg) | max Mach |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for name, m in (("nn1", a), ("nn1+nn2", b), ("ndi", c)):
+        if m is None:
+            continue
+        out.append(
+            f"| {name} | {_stab(m)} | {_fmt(m['rms_nz_error_g'])} | "
+            f"{_fmt(m['rms_p_error_deg_s'])} | {_fmt(m['max_abs_beta_deg'])} | "
+            f"{_fmt(m['max_mach'])} |"
+        )
+    if a is None or b is None:
+        return "not measured", [*out, "", "Not measured: nn1 and nn1+nn2 were not both run."]
+    if nn1_mach is not None and a["max_mach"] is not None:
+        inside = nn1_mach[0] <= a["max_mach"] <= nn1_mach[1]
+        out += [
+            "",
+            f"In this plant the nn1 run reaches Mach {_fmt(a['max_mach'])}, "
+            + (
+                "inside NN1's training Mach range: the maneuver does not leave NN1's Mach "
+                "envelope here."
+                if inside
+                else "outside NN1's training Mach range."
+            ),
+        ]
+    if not b["stable"]:
+        verdict = "does not hold"
+    elif not a["stable"]:
+        verdict = "holds"
+    elif (
+        a["rms_nz_error_g"] is not None
+        and b["rms_nz_error_g"] is not None
+        and a["rms_nz_error_g"] >= 2 * b["rms_nz_error_g"]
+    ):
+        verdict = "partly"
+    else:
+        verdict = "does not hold"
+    return verdict, out
+
+
+def _step_grade(m: Mapping[str, Any] | None) -> str:
+    if m is None:
+        return "not measured"
+    os_, ts = m["nz_overshoot_pct"], m["nz_settling_time_s"]
+    if not m["stable"] or os_ is None:
+        return "does not hold"
+    if ts is not None and os_ <= 1.0 and abs(ts - PAPER_SETTLING_S) <= 0.25 * PAPER_SETTLING_S:
+        return "holds"
+    if ts is not None and os_ <= 5.0 and ts <= 2 * PAPER_SETTLING_S:
+        return "partly"
+    return "does not hold"
+
+
+def _claim_step(runs: _Runs, agents_run: Sequence[str]) -> tuple[str, list[str]]:
+    sids = ("high-g-turn", "high-g-turn-outside")
+    out = [
+        "**Paper.** All NN1+NN2 responses to the 5 g command (from about 8 s in Figs. 10 and "
+        f"11) are first order: no overshoot and a settling time of about {PAPER_SETTLING_S} s, "
+        "the outer-loop CAS design.",
+        "",
+        "**Measured**: overshoot and 1 % settling time of nz for the largest nz command step "
+        "(`nnfc_gym.metrics.first_order_step_metrics`), every agent. Rule per nn1+nn2 run: "
+        f"*holds* when stable, overshoot <= 1 % and settling within 25 % of {PAPER_SETTLING_S} "
+        "s; *partly* when stable, overshoot <= 5 % and settled within twice that; the claim "
+        "holds when both runs hold. ndi (exact inversion) shows what the CAS gives with "
+        "perfect inversion.",
+        "",
+        "| scenario | agent | run | nz overshoot (%) | nz 1% settling (s) | RMS nz err (g) |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    grades = []
+    for sid in sids:
+        for name in agents_run:
+            m = runs.m(name, sid)
+            if m is None:
+                continue
+            ts = m["nz_settling_time_s"]
+            ts_txt = _fmt(ts) if ts is not None else ("not settled" if m["stable"] else "-")
+            out.append(
+                f"| `{sid}` | {name} | {_stab(m)} | {_fmt(m['nz_overshoot_pct'])} | "
+                f"{ts_txt} | {_fmt(m['rms_nz_error_g'])} |"
+            )
+        grades.append(_step_grade(runs.m("nn1+nn2", sid)))
+    out += ["", "nn1+nn2: " + ", ".join(f"`{s}` {g}" for s, g in zip(sids, grades, strict=True))]
+    return _combine(grades), out
+
+
+def _claim_failure(runs: _Runs, agents_run: Sequence[str]) -> tuple[str, list[str]]:
+    sid = "left-stab-loss-30"
+    import scenarios
+
+    try:
+        sc = scenarios.load(sid)
+        p_cmd = max((abs(s.p_deg_s) for s in (sc.commands or ())), default=0.0)
+    except Exception:
+        p_cmd = 0.0
+    # reference: the healthy aircraft's roll-phase error, best from the exact inversion (the
+    # CAS design response), else from nn1+nn2 or nn1; 10 % of the command without one
+    ref, ref_from = None, None
+    for name in ("ndi", "nn1+nn2", "nn1"):
+        h = runs.m(name, "high-g-turn")
+        if h is not None and h["stable"] and h["rms_p_error_roll_deg_s"] is not None:
+            ref, ref_from = h["rms_p_error_roll_deg_s"], f"{name} on the healthy `high-g-turn`"
+            break
+    if ref is None:
+        ref, ref_from = 0.10 * p_cmd, "10 % of the roll command (no healthy reference run)"
+    tol = 1.25 * ref
+    out = [
+        "**Paper.** With an unannounced 30 % loss of left-stabilator effectiveness on the "
+        "Fig. 10 maneuver, NN1+NN2 keeps the aircraft stable and the roll-rate response "
+        "tracks its command (Fig. 12).",
+        "",
+        f"**Measured** on `{sid}` (roll command {_fmt(p_cmd)} deg/s), beside the healthy "
+        "`high-g-turn`. `RMS p err roll`: while the roll command is non-zero (it includes the "
+        "CAS's own first-order lag behind the roll-rate step, which exact inversion has too). "
+        f"Reference: {_fmt(ref)} deg/s, {ref_from}. Rule: *holds* when nn1+nn2 is stable "
+        f"with an RMS roll-phase p error within 25 % of the reference (<= {_fmt(tol)} deg/s); "
+        "*partly* when stable but worse; *does not hold* when it departs.",
+        "",
+        "| agent | run (failure) | RMS p err roll (deg/s) | RMS p err (deg/s) | "
+        "max abs beta (deg) | RMS nz err (g) | healthy RMS p err roll (deg/s) |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name in agents_run:
+        m = runs.m(name, sid)
+        if m is None:
+            continue
+        h = runs.m(name, "high-g-turn")
+        out.append(
+            f"| {name} | {_stab(m)} | {_fmt(m['rms_p_error_roll_deg_s'])} | "
+            f"{_fmt(m['rms_p_error_deg_s'])} | {_fmt(m['max_abs_beta_deg'])} | "
+            f"{_fmt(m['rms_nz_error_g'])} | "
+            f"{_fmt(None if h is None else h['rms_p_error_roll_deg_s'])} |"
+        )
+    b = runs.m("nn1+nn2", sid)
+    if b is None:
+        return "not measured", out
+    e = b["rms_p_error_roll_deg_s"]
+    if not b["stable"]:
+        verdict = "does not hold"
+    elif e is not None and e <= tol:
+        verdict = "holds"
+    else:
+        verdict = "partly"
+    return verdict, out
+
+
+def _differences() -> list[str]:
+    from nnfc_gym.env import ACTION_SURFACES
+    from nnfc_gym.plant import SURFACE_LIMITS_DEG, SURFACE_RATE_LIMITS_DEG_S
+
+    lim = ", ".join(
+        f"{s.replace('_', ' ')} {SURFACE_LIMITS_DEG[s][0]:g}..{SURFACE_LIMITS_DEG[s][1]:g} deg "
+        f"at {SURFACE_RATE_LIMITS_DEG_S[s]:g} deg/s"
+        for s in ACTION_SURFACES
+    )
+    return [
+        "- **Simulation.** The paper flew NASA Dryden's F-18 simulation (a detailed "
+        "aerodynamic representation). This project flies a 6-DOF F/A-18 on JSBSim built from "
+        "the public NASA F/A-18 HARV low-speed aerodynamic database (Napolitano, NASA "
+        "CR-194838; mass and inertia from NASA TM-107601).",
+        "- **Mach effects.** The HARV data are low-speed; compressibility is added by "
+        "documented engineering tables in the aircraft XML: a lift-slope factor (peak x1.20 "
+        "at Mach 0.95), transonic wave drag, an aft shift of the aerodynamic centre, and a "
+        "loss of control effectiveness between Mach 0.9 and 1.3 (stabilator to 0.64, rudder "
+        "to 0.47 of the low-speed value). The paper's transonic aerodynamics, where its NN1 "
+        "errors concentrate, are therefore not reproduced in detail.",
+        "- **Actuators.** First-order actuators with the F/A-18's position and rate limits on "
+        "the three surfaces the controllers move: "
+        + lim
+        + " (ailerons held neutral, as in the paper's three-surface control).",
+        "- **NN1.** The off-line network is trained by least squares on input-output pairs "
+        "from the same model the plant flies (`nnfc_gym.plant.F18Model` evaluates the "
+        "aircraft XML), so its inversion error comes from the network's approximation and "
+        "its training envelope, not from a model mismatch; the near-exact reference "
+        "(`exact_deflections_deg`) inverts that same model each step.",
+        "- **Engines and integration.** Two F404s at a fixed full-afterburner throttle; "
+        "JSBSim's integrators at the paper's 0.0058 s step (the paper used a "
+        "predictor-corrector method).",
+    ]
+
+
+def paper_report(
+    doc: Mapping[str, Any],
+    *,
+    figures: Mapping[str, str] | None = None,
+) -> str:
+    """The paper-reproduction report (Markdown) from a results.json document: each claim of
+    Kim & Calise (1997) Sec. IV beside the measured numbers, with a verdict computed from
+    them. ``figures``: label -> path (relative to the report) of figures to link."""
+    meta = doc["meta"]
+    runs = _Runs(doc)
+    agents_run = list(dict.fromkeys(r["agent"] for r in doc["runs"]))
+    try:
+        from agents.nn1 import NN1Config
+
+        nn1_mach: tuple[float, float] | None = tuple(NN1Config().mach_range)  # type: ignore[assignment]
+    except Exception:
+        nn1_mach = None
+    claims = [
+        ("(a) Figs. 8-9: NN2 cuts the inversion error by an order of magnitude", *_claim_grid(
+            runs, doc)),
+        ("(b) Fig. 11: outside NN1's envelope, NN1 alone goes unstable, NN1+NN2 does not",
+         *_claim_outside(runs, nn1_mach)),
+        ("(c) Figs. 10-11: first-order 5 g response, no overshoot, settling ~2.4 s",
+         *_claim_step(runs, agents_run)),
+        ("(d) Fig. 12: 30 % left-stabilator loss: stable, roll rate tracked",
+         *_claim_failure(runs, agents_run)),
+    ]  # fmt: skip
+    lines = [
+        "# Paper reproduction: Kim & Calise (1997), Sec. IV",
+        "",
+        "Every number below was computed by the command that generated this report, from its "
+        "own runs (`results.json` beside the figures); nothing is copied from the paper "
+        "except the claims themselves.",
+        "",
+        f"- command: `{meta.get('command', '')}`",
+        f"- date: {meta.get('date', '')}",
+        f"- nnfc-gym {meta.get('version', '')}, Python {meta.get('python', '')}, "
+        f"{meta.get('platform', '')}",
+        f"- runs: {meta.get('runs_done')}/{meta.get('runs_total')}"
+        + (" (interrupted)" if meta.get("interrupted") else "")
+        + f", seed {meta.get('seed')}, {meta.get('workers')} workers, wall time "
+        f"{_fmt(meta.get('wall_time_s'))} s",
+        "",
+        "## Verdicts",
+        "",
+        "| claim | verdict |",
+        "| --- | --- |",
+    ]
+    lines += [f"| {title} | **{verdict}** |" for title, verdict, _ in claims]
+    for title, verdict, body in claims:
+        lines += ["", f"## {title}", "", *body, "", f"**Verdict: {verdict}.**"]
+    if figures:
+        lines += ["", "## Figures", ""]
+        for label, rel in figures.items():
+            lines += [f"### {label}", "", f"![{label}]({rel})", ""]
+    lines += ["", "## How this plant differs from the paper's", "", *_differences(), ""]
+    return "\n".join(lines)

@@ -1,0 +1,398 @@
+"""nnfc-bench end to end on the real plant: a short high-g turn, two agents, in-process and as
+``python -m nnfc_gym.bench``; listing, bad scenario files, atomic writes, Ctrl-C."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import agents
+import scenarios
+from nnfc_gym.bench import cli
+from nnfc_gym.bench.report import atomic_open, atomic_write, paper_report
+from nnfc_gym.bench.runner import METRIC_KEYS, Progress, RunSpec, run_one
+
+REPO = Path(__file__).resolve().parents[1]
+AGENTS = ("nn1", "ndi")
+
+SHORT_TURN = """\
+# the paper's high-g turn, cut short: roll to 20 deg, then 5 g, 3 s in all
+description = "short high-g turn for the bench tests"
+duration_s = {duration}
+dt_s = 0.0058
+throttle = 1.0
+
+[initial]
+mach = 0.6
+altitude_ft = 10000.0
+
+[[commands]]
+p_deg_s = 10.0
+nz_g = 1.0
+end_when = "phi_deg >= 20"
+
+[[commands]]
+p_deg_s = 0.0
+nz_g = 5.0
+"""
+
+# metrics that apply to every run of the short turn with nn1 or ndi (both expose the exact
+# inversion; the turn has a roll command and an nz step)
+APPLICABLE = (
+    "duration_s",
+    "rms_p_error_deg_s",
+    "rms_p_error_roll_deg_s",
+    "rms_nz_error_g",
+    "max_abs_beta_deg",
+    "nz_overshoot_pct",
+    "rms_left_stab_inversion_error_deg",
+    "rms_surface_rate_deg_s",
+    "max_mach",
+    "final_mach",
+    "policy_us_per_step",
+)
+
+
+def _write_short(folder: Path, name: str = "short-turn", duration: float = 3.0) -> Path:
+    path = folder / f"{name}.toml"
+    path.write_text(SHORT_TURN.format(duration=duration))
+    return path
+
+
+def _no_temp_files(folder: Path) -> None:
+    leftovers = [p for p in folder.rglob("*") if p.name.endswith(".tmp")]
+    assert leftovers == []
+
+
+@pytest.fixture(scope="module")
+def inprocess(tmp_path_factory) -> tuple[Path, int, str, str]:
+    """``cli.main(["run", ...])`` in-process with one worker: (out, code, stdout, stderr)."""
+    tmp = tmp_path_factory.mktemp("bench")
+    scen = _write_short(tmp)
+    out = tmp / "out"
+    so, se = io.StringIO(), io.StringIO()
+    argv = ["run", "--agents", ",".join(AGENTS), "--scenario-file", str(scen)]
+    argv += ["--out", str(out), "--workers", "1", "--seed", "3"]
+    with contextlib.redirect_stdout(so), contextlib.redirect_stderr(se):
+        code = cli.main(argv)
+    return out, code, so.getvalue(), se.getvalue()
+
+
+@pytest.fixture(scope="module")
+def subproc(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    """``python -m nnfc_gym.bench run ...`` with two workers."""
+    tmp = tmp_path_factory.mktemp("bench_sub")
+    scen = _write_short(tmp)
+    out = tmp / "out"
+    cmd = [sys.executable, "-m", "nnfc_gym.bench", "run", "--agents", ",".join(AGENTS)]
+    cmd += ["--scenario-file", str(scen), "--out", str(out), "--workers", "2"]
+    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    proc = subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True, timeout=300)
+    return out, proc
+
+
+def _check_outputs(out: Path, seed: int) -> dict:
+    for name in ("results.json", "results.csv", "summary.md"):
+        assert (out / name).is_file(), name
+    for agent in AGENTS:
+        npz = out / "runs" / f"{agent}__short-turn__s{seed}.npz"
+        assert npz.is_file(), npz
+        with np.load(npz) as z:  # no pickled objects
+            n = z["states"].shape[0]
+            assert n > 400 and z["states"].shape[1] == len(z["state_fields"])
+            assert z["t"].shape == (n,) and z["commands"].shape == (n, 3)
+            assert z["surfaces"].shape == (n, 3)
+            m = z["step_t"].shape[0]
+            for key in ("deflections_deg", "exact_deflections_deg", "u_ad", "nn2_weight_norms"):
+                assert z[key].shape == (m, 3), key
+            assert np.isfinite(z["exact_deflections_deg"]).all()
+            assert z["policy_us"].shape == (m,) and (z["policy_us"] > 0).all()
+    fig = out / "figures" / "short-turn.png"
+    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    _no_temp_files(out)
+
+    doc = json.loads((out / "results.json").read_text())
+    meta = doc["meta"]
+    for key in ("version", "command", "date", "platform", "python", "wall_time_s", "workers"):
+        assert key in meta, key
+    assert meta["runs_done"] == meta["runs_total"] == len(AGENTS)
+    assert not meta["interrupted"]
+    assert [(r["agent"], r["scenario"], r["seed"]) for r in doc["runs"]] == [
+        (a, "short-turn", seed) for a in AGENTS
+    ]
+    for run in doc["runs"]:
+        m = run["metrics"]
+        assert set(m) == set(METRIC_KEYS)
+        assert isinstance(m["stable"], bool) and isinstance(m["end_reason"], str)
+        assert m["stable"] == (m["end_reason"] == "time_limit")
+        for key in APPLICABLE:
+            assert isinstance(m[key], float) and math.isfinite(m[key]), (run["agent"], key)
+        assert m["nz_settling_time_s"] is None or m["nz_settling_time_s"] >= 0.0
+        assert 0.5 < m["max_mach"] < 0.8
+    rows = (out / "results.csv").read_text().splitlines()
+    assert rows[0].split(",")[:3] == ["agent", "scenario", "seed"]
+    assert rows[0].split(",")[3:] == list(METRIC_KEYS)
+    assert len(rows) == 1 + len(AGENTS)
+    summary = (out / "summary.md").read_text()
+    for agent in AGENTS:
+        assert f"| {agent} | short-turn | {seed} |" in summary
+    return doc
+
+
+def test_run_in_process(inprocess):
+    out, code, _, stderr = inprocess
+    assert code == 0, stderr
+    doc = _check_outputs(out, seed=3)
+    assert doc["meta"]["workers"] == 1
+    assert "--workers 1" in doc["meta"]["command"]
+    # the exact-inversion agent applies what it inverts: no inversion error beyond rounding
+    ndi = next(r for r in doc["runs"] if r["agent"] == "ndi")
+    assert ndi["metrics"]["rms_left_stab_inversion_error_deg"] < 1e-3
+
+
+def test_progress_goes_to_stderr(inprocess):
+    _, _, stdout, stderr = inprocess
+    assert f"{len(AGENTS)}/{len(AGENTS)} runs" in stderr
+    assert "elapsed" in stderr and "ETA" in stderr
+    assert "runs |" not in stdout
+    assert "nnfc-bench:" in stdout
+
+
+def test_run_subprocess_two_workers(subproc):
+    out, proc = subproc
+    assert proc.returncode == 0, proc.stderr
+    doc = _check_outputs(out, seed=0)
+    assert doc["meta"]["workers"] == 2
+    assert f"{len(AGENTS)}/{len(AGENTS)} runs" in proc.stderr
+    assert "runs |" not in proc.stdout
+
+
+def test_runs_are_reproducible(inprocess, subproc):
+    """One worker in-process or two in a pool: the same flight (the short turn draws nothing
+    at random, so seeds 3 and 0 fly it identically)."""
+    a_dir, b_dir = inprocess[0], subproc[0]
+    for agent in AGENTS:
+        with np.load(a_dir / "runs" / f"{agent}__short-turn__s3.npz") as a:
+            with np.load(b_dir / "runs" / f"{agent}__short-turn__s0.npz") as b:
+                np.testing.assert_array_equal(a["states"], b["states"])
+
+
+def test_rerun_into_same_folder_overwrites_whole(inprocess, tmp_path):
+    out = tmp_path / "out"
+    scen = _write_short(tmp_path)
+    argv = ["run", "--agents", "ndi", "--scenario-file", str(scen), "--out", str(out)]
+    argv += ["--workers", "1"]
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        assert cli.main(argv) == 0
+        first = json.loads((out / "results.json").read_text())
+        assert cli.main(argv) == 0
+    second = json.loads((out / "results.json").read_text())
+    for doc in (first, second):  # wall-clock timing differs run to run
+        for run in doc["runs"]:
+            run["metrics"].pop("policy_us_per_step")
+    assert first["runs"] == second["runs"]
+    _no_temp_files(out)
+
+
+def test_list_names_agents_and_scenarios(capsys):
+    assert cli.main(["list"]) == 0
+    out = capsys.readouterr().out
+    for name, _ in agents.available():
+        assert name in out
+    for sid, _ in scenarios.available():
+        assert sid in out
+    assert "high-g-turn-grid/m0.5-h10000" in out
+
+
+@pytest.mark.parametrize("precreate", [False, True])
+def test_malformed_scenario_file(tmp_path, capsys, precreate):
+    bad = tmp_path / "bad-turn.toml"
+    bad.write_text(
+        textwrap.dedent(
+            """\
+            description = "typo in the initial condition"
+            duration_s = 3.0
+            [initial]
+            mahc = 0.6
+            altitude_ft = 10000.0
+            [[commands]]
+            nz_g = 1.0
+            """
+        )
+    )
+    out = tmp_path / "out"
+    if precreate:
+        out.mkdir()
+    code = cli.main(["run", "--agents", "nn1", "--scenario-file", str(bad), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert str(bad) in err and "initial.mahc" in err
+    assert (not out.exists()) or list(out.iterdir()) == []
+
+
+def test_unknown_agent_and_scenario_are_usage_errors(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert (
+        cli.main(["run", "--agents", "nn3", "--scenarios", "high-g-turn", "--out", str(out)]) == 2
+    )
+    assert "nn3" in capsys.readouterr().err
+    assert (
+        cli.main(["run", "--agents", "nn1", "--scenarios", "high-g-trun", "--out", str(out)]) == 2
+    )
+    assert "high-g-trun" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_failing_run_is_recorded_not_raised():
+    sc = scenarios.from_dict(
+        {
+            "description": "cannot trim: Mach 0.2 at 45,000 ft at idle",
+            "duration_s": 1.0,
+            "throttle": 0.0,
+            "initial": {"mach": 0.2, "altitude_ft": 45000.0},
+            "commands": [{"p_deg_s": 0.0}],
+        },
+        file="untrimmable.toml",
+        default_id="untrimmable",
+    )
+    r = run_one(RunSpec("nn1", sc, 0))
+    assert r.metrics["stable"] is False
+    assert r.metrics["end_reason"].startswith("error: TrimError")
+    assert set(r.metrics) == set(METRIC_KEYS)
+    assert r.arrays["states"].shape[0] == 0
+
+
+def test_atomic_write_leaves_no_temp_files(tmp_path):
+    target = tmp_path / "file.txt"
+    atomic_write(target, "first\n")
+    atomic_write(target, b"second\n")
+    assert target.read_text() == "second\n"
+    with pytest.raises(RuntimeError), atomic_open(target, "w") as fh:
+        fh.write("half a fi")
+        raise RuntimeError("writer failed")
+    assert target.read_text() == "second\n"  # untouched
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]
+
+
+def test_progress_bar_text():
+    buf = io.StringIO()
+    bar = Progress(4, buf)
+    bar.update(0, force=True)
+    bar.update(1)
+    bar.update(1)  # unchanged count off a terminal: no new line
+    bar.close()
+    lines = buf.getvalue().splitlines()
+    assert len(lines) == 2
+    assert "0/4 runs" in lines[0] and "ETA --:--" in lines[0]
+    assert "1/4 runs" in lines[1] and "elapsed" in lines[1]
+
+
+def test_ctrl_c_keeps_finished_runs(tmp_path):
+    """SIGINT after the first finished run: exit 130, finished runs written, no temp files."""
+    short = _write_short(tmp_path, "short-turn", 3.0)
+    long = tmp_path / "level-30s.toml"  # 30 s of level flight: no agent ends it early
+    long.write_text(
+        'description = "level flight"\nduration_s = 30.0\n'
+        "[initial]\nmach = 0.6\naltitude_ft = 10000.0\n[[commands]]\nnz_g = 1.0\n"
+    )
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "nnfc_gym.bench", "run", "--agents", ",".join(AGENTS)]
+    cmd += ["--scenario-file", str(short), "--scenario-file", str(long)]
+    cmd += ["--out", str(out), "--workers", "2"]
+    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    proc = subprocess.Popen(cmd, cwd=REPO, env=env, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        seen = []
+        for line in proc.stderr:
+            seen.append(line)
+            if " 1/4 runs" in line or " 2/4 runs" in line:
+                break
+            assert time.monotonic() < deadline
+        proc.send_signal(signal.SIGINT)
+        code = proc.wait(timeout=60)
+        seen.append(proc.stderr.read())
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        proc.stderr.close()
+    assert code == 130, "".join(seen)
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["meta"]["interrupted"] is True
+    assert 1 <= doc["meta"]["runs_done"] < 4 == doc["meta"]["runs_total"]
+    for run in doc["runs"]:
+        stem = f"{run['agent']}__{run['scenario']}__s0.npz"
+        assert (out / "runs" / stem).is_file()
+    _no_temp_files(out)
+
+
+def _entry(agent: str, scenario: str, grid: str | None = None, mach: float = 0.6, **metrics):
+    m = dict.fromkeys(METRIC_KEYS)
+    m.update(stable=True, end_reason="time_limit", duration_s=30.0, max_mach=1.05)
+    m.update(metrics)
+    if not m["stable"]:
+        m["end_reason"] = "nz_limit"
+    return {
+        "agent": agent,
+        "scenario": scenario,
+        "seed": 0,
+        "grid": grid,
+        "initial": {"mach": mach, "altitude_ft": 10000.0},
+        "metrics": m,
+    }
+
+
+def test_paper_report_verdicts_follow_the_numbers():
+    """The verdicts are computed from the results: flip a number, the verdict follows."""
+    g = "high-g-turn-grid"
+    runs = [
+        _entry("nn1", f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=1.0),
+        _entry("nn1+nn2", f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=0.05),
+        _entry("nn1", f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=2.0),
+        _entry("nn1+nn2", f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=0.1),
+        _entry("nn1", "high-g-turn-outside", stable=False, rms_nz_error_g=3.0),
+        _entry(
+            "nn1+nn2",
+            "high-g-turn-outside",
+            rms_nz_error_g=0.1,
+            nz_overshoot_pct=0.0,
+            nz_settling_time_s=2.5,
+        ),
+        _entry("nn1+nn2", "high-g-turn", nz_overshoot_pct=0.5, nz_settling_time_s=2.3),
+        _entry("ndi", "high-g-turn", rms_p_error_roll_deg_s=1.0),
+        _entry("nn1+nn2", "left-stab-loss-30", rms_p_error_roll_deg_s=1.2),
+    ]
+    meta = {"command": "nnfc-bench paper --out x", "date": "2026-01-01T00:00:00+00:00"}
+    doc = {"meta": meta, "runs": runs}
+    text = paper_report(doc)
+    verdicts = [line for line in text.splitlines() if line.startswith("| (")]
+    assert len(verdicts) == 4
+    assert all(line.endswith("| **holds** |") for line in verdicts), verdicts
+    assert "nnfc-bench paper --out x" in text and "2026-01-01" in text
+    assert "How this plant differs from the paper's" in text
+    assert "Dryden" in text and "HARV" in text
+
+    runs[3]["metrics"]["rms_left_stab_inversion_error_deg"] = 0.5  # ratio 4: lower, not 10x
+    runs[6]["metrics"]["nz_overshoot_pct"] = 20.0
+    runs[8]["metrics"].update(stable=False, end_reason="beta_limit")
+    runs[4]["metrics"].update(stable=True, end_reason="time_limit")  # nn1 3.0 g vs 0.1 g
+    verdicts = [line for line in paper_report(doc).splitlines() if line.startswith("| (")]
+    assert [v.rsplit("**", 2)[1] for v in verdicts] == [
+        "partly",
+        "partly",
+        "partly",
+        "does not hold",
+    ]
