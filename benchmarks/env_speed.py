@@ -5,7 +5,8 @@ trim with the trimmed surfaces held: the raw loop calls ``F18Plant.step`` direct
 loop calls ``F18Env.step`` (frame_skip 1, no render, no ACMI) with the action that maps to the
 trimmed surfaces, i.e. action parsing, command schedule, reward, envelope checks, history,
 observation and info. Repeats alternate raw and env and keep the best of each; resets are not
-timed. Target ratio >= 0.7.
+timed. Target ratio >= 0.7. Also shown: the plant's internal ``_step_fast`` that the env calls
+(no command checks, no numpy copy), and the env's own time per step over it.
 
     python benchmarks/env_speed.py [--steps 5000] [--repeats 7]
 """
@@ -43,6 +44,15 @@ def main() -> None:
             step(d, d, 0.0)
         return time.perf_counter() - t
 
+    def fast() -> float:
+        env.reset(seed=0)
+        d = env.trim.stabilator_deg
+        step = plant._step_fast
+        t = time.perf_counter()
+        for _ in range(steps):
+            step(d, d, 0.0)
+        return time.perf_counter() - t
+
     def stepped(e, n=steps) -> float:
         e.reset(seed=0)
         act = e.unwrapped.trim_action
@@ -53,9 +63,10 @@ def main() -> None:
         return time.perf_counter() - t
 
     n4 = min(steps // 4, skip4.max_episode_steps - 1)
-    best = {"raw": 0.0, "env": 0.0, "make": 0.0, "skip4": 0.0}
+    best = {"raw": 0.0, "fast": 0.0, "env": 0.0, "make": 0.0, "skip4": 0.0}
     for _ in range(a.repeats):
         best["raw"] = max(best["raw"], steps / raw())
+        best["fast"] = max(best["fast"], steps / fast())
         best["env"] = max(best["env"], steps / stepped(env))
         best["make"] = max(best["make"], steps / stepped(wrapped))
         best["skip4"] = max(best["skip4"], 4 * n4 / stepped(skip4, n4))  # plant steps/s
@@ -71,12 +82,15 @@ def main() -> None:
     )
     print(f"raw F18Plant.step():            {r:9.0f} steps/s ({1e6 / r:5.1f} us/step)")
     for key, label in (
+        ("fast", "F18Plant._step_fast() (env's):"),
         ("env", "F18Env.step() (unwrapped):"),
         ("make", "gymnasium.make(...).step():"),
         ("skip4", "F18Env frame_skip=4 (plant):"),
     ):
         v = best[key]
         print(f"{label:31s} {v:9.0f} steps/s ({1e6 / v:5.1f} us/step)  ratio {v / r:.3f}")
+    overhead_us = 1e6 / best["env"] - 1e6 / best["fast"]
+    print(f"env's own time per step (env - _step_fast): {overhead_us:.1f} us")
     print(f"ratio env/raw: {best['env'] / r:.3f}  (target >= 0.7)")
     print(f"reset (trim) {reset_ms:.1f} ms")
 

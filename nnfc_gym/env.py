@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+import struct
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, replace
 from typing import Any, ClassVar
 
@@ -15,7 +16,7 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
 import scenarios
-from nnfc_gym.metrics import RewardConfig, reward_terms
+from nnfc_gym.metrics import RewardConfig
 from nnfc_gym.plant import (
     STATE_FIELDS,
     STATE_INDEX,
@@ -126,6 +127,39 @@ _NZ, _MACH, _ALT, _AGL, _QBAR = (
     _I["qbar_psf"],
 )
 _LS, _RS, _RUD = _I["left_stab_deg"], _I["right_stab_deg"], _I["rudder_deg"]
+# History rows and observations are written straight into the bytes of (C-contiguous) numpy
+# arrays: struct's pack_into takes Python floats much faster than numpy's conversion of a
+# sequence, with the same values (float64 copied; float32 rounded to nearest, as numpy casts).
+_NH = len(HISTORY_FIELDS)
+_ROW_BYTES = 8 * _NH
+_pack_row = struct.Struct(f"{_NH}d").pack_into
+_NOBS = len(OBS_FIELDS)
+_pack_obs = struct.Struct(f"{_NOBS}f").pack_into
+_F32 = np.dtype(np.float32)
+_empty = np.empty
+# Runs of the observation that are runs of the state, in the same order.
+_OBS_RATES_ANGLES = slice(_P, _THETA + 1)  # p, q, r, alpha, beta, phi, theta
+_OBS_SURFACES = slice(_LS, _RUD + 1)  # left stabilator, right stabilator, rudder
+if (
+    OBS_FIELDS[6:13] != STATE_FIELDS[_OBS_RATES_ANGLES]
+    or OBS_FIELDS[19:22] != STATE_FIELDS[_OBS_SURFACES]
+):
+    raise ImportError("the observation layout no longer matches the state layout")
+
+
+def _make_state_dict():
+    """The function ``x -> {STATE_FIELDS[i]: x[i]}`` (a new dict each call; ``x`` must have one
+    value per field): one dict display with the field names as constant keys, which CPython
+    builds presized in one instruction, about 0.2 us faster than ``dict(zip(STATE_FIELDS, x))``
+    (26 fields, every step)."""
+    names = [f"x{i}" for i in range(len(STATE_FIELDS))]
+    items = ", ".join(f"{field!r}: {n}" for field, n in zip(STATE_FIELDS, names, strict=True))
+    namespace: dict[str, Any] = {}
+    exec(f"def state_dict(x):\n    {', '.join(names)} = x\n    return {{{items}}}\n", namespace)
+    return namespace["state_dict"]
+
+
+_state_dict = _make_state_dict()
 _NOISE_INDEX = {name: _I[name] for name in scenarios.NOISE_SIGNALS}
 _D2R = math.pi / 180.0
 _RESET_OPTIONS = ("mach", "altitude_ft", "heading_deg")
@@ -312,7 +346,7 @@ class F18Env(gymnasium.Env):
             reward = RewardConfig(**reward)
         elif not isinstance(reward, RewardConfig):
             raise TypeError(f"reward must be a RewardConfig or a mapping, got {reward!r}")
-        self.reward_config: RewardConfig = reward
+        self.reward_config = reward
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode must be None or one of {self.metadata['render_modes']}, "
@@ -334,8 +368,7 @@ class F18Env(gymnasium.Env):
         self._inv_dt = 1.0 / self.plant_dt_s
         cap = min(self.max_episode_steps * self.frame_skip + 1, 1 << 16)
         self._cap = cap
-        self._hx = np.zeros((cap, _NS))
-        self._hc = np.zeros((cap, len(HISTORY_FIELDS) - _NS))
+        self._h = np.zeros((cap, _NH))  # the history: its first `_n` rows are filled
         self._n = 0
         self._episode_count = -1
         self._done = True
@@ -415,7 +448,6 @@ class F18Env(gymnasium.Env):
         self._sched = sched
         req = sorted(sched.required_signals)
         self._req = tuple((name, STATE_INDEX[name]) for name in req)
-        self._last_segment = len(sched.segments) - 1
         lim = ep.limits
         self._limits = lim
         self._env_box = (*lim.alpha_deg, *lim.beta_deg, *lim.nz_g, *lim.mach, lim.altitude_floor_ft)
@@ -426,8 +458,9 @@ class F18Env(gymnasium.Env):
         else:
             self._noise_sd = None
 
-        xl = plant.state_array().tolist()
+        xl = tuple(plant.state_array().tolist())
         pc, nc, bc = sched.update(xl[_T], {name: xl[i] for name, i in self._req})
+        self._arm_schedule()
         self._cmd = (pc, nc, bc)
         self._last_xl = xl
         self._steps = 0
@@ -453,6 +486,47 @@ class F18Env(gymnasium.Env):
             "plant_seed": ep.plant_seed,
         }
         return obs, info
+
+    @property
+    def reward_config(self) -> RewardConfig:
+        """The reward's weights and scales (`RewardConfig`); may be replaced between steps."""
+        return self._reward_config
+
+    @reward_config.setter
+    def reward_config(self, config: RewardConfig) -> None:
+        if not isinstance(config, RewardConfig):
+            raise TypeError(f"reward_config must be a RewardConfig, got {config!r}")
+        self._reward_config = config
+        c = config
+        self._reward_coefs = (
+            c.p_scale_deg_s,
+            c.nz_scale_g,
+            c.beta_scale_deg,
+            c.w_p,
+            c.w_nz,
+            c.w_beta,
+            c.w_rate,
+            *c.rate_limits_deg_s,
+        )
+
+    def _arm_schedule(self) -> None:
+        """Note when the current command segment can end: ``step`` calls the schedule's
+        ``update`` only at a plant step where it may (until then ``update`` would return the
+        same commands and change nothing). ``(t_end, check, index)``: the segment may end once
+        ``time_s >= t_end`` (its ``end_time_s``, 1 us early: a spare call is harmless) or when
+        ``check(state[index])`` holds (its ``end_when``)."""
+        sched = self._sched
+        i = sched.segment_index
+        if i == len(sched.segments) - 1:  # the last segment's commands hold
+            self._segment_end = (math.inf, None, 0)
+            return
+        seg = sched.segments[i]
+        t_end = math.inf if seg.end_time_s is None else seg.end_time_s - 1e-6
+        cond = seg.end_when
+        if cond is None:
+            self._segment_end = (t_end, None, 0)
+        else:  # a "time_s" condition reads update's time argument: state entry 0
+            self._segment_end = (t_end, cond.check, STATE_INDEX[cond.signal])
 
     def _reset_overrides(self, options: Mapping[str, Any] | None) -> dict[str, float]:
         if not options:
@@ -485,35 +559,26 @@ class F18Env(gymnasium.Env):
     # ------------------------------------------------------------------------------------ step
     def step(self, action):
         if self._done:
-            if not self._started:
-                raise ResetNeeded("call reset() before step()")
-            raise ResetNeeded(
-                f"the episode has ended (end_reason={self.end_reason!r}); call reset() first"
-            )
+            self._raise_done()
         # -- action -> surface commands (deg): validate, clip to [-1, 1], map onto travel
         if type(action) is np.ndarray and action.shape == (3,):
             a0, a1, a2 = action.tolist()
         else:
             a0, a1, a2 = self._action_entries(action)
-        if not (math.isfinite(a0) and math.isfinite(a1) and math.isfinite(a2)):
-            self._raise_non_finite((a0, a1, a2))
-        a0 = -1.0 if a0 < -1.0 else (1.0 if a0 > 1.0 else a0)
-        a1 = -1.0 if a1 < -1.0 else (1.0 if a1 > 1.0 else a1)
-        a2 = -1.0 if a2 < -1.0 else (1.0 if a2 > 1.0 else a2)
+        # NaN fails every comparison: entries in [-1, 1] need neither the finiteness check nor
+        # the clip
+        if not (-1.0 <= a0 <= 1.0 and -1.0 <= a1 <= 1.0 and -1.0 <= a2 <= 1.0):
+            a0, a1, a2 = self._clip_action(a0, a1, a2)
         c0, c1, c2, h0, h1, h2 = self._map
         u0 = c0 + h0 * a0
         u1 = c1 + h1 * a1
         u2 = c2 + h2 * a2
 
-        plant_step = self.plant.step
-        sched = self._sched
-        sched_update = sched.update
-        last_segment = self._last_segment
-        req = self._req
-        sig1, sig1_i = req[0] if len(req) == 1 else (None, 0)
-        cfg = self.reward_config
+        plant_step = self.plant._step_fast
+        p_scale, nz_scale, beta_scale, w_p, w_nz, w_beta, w_rate, l0, l1, l2 = self._reward_coefs
         inv_dt = self._inv_dt
         alo, ahi, blo, bhi, nlo, nhi, mlo, mhi, floor = self._env_box
+        t_end, end_check, end_i = self._segment_end
         xl = self._last_xl
         pc, nc, bc = self._cmd
         sp = sn = sb = su = 0.0
@@ -522,35 +587,34 @@ class F18Env(gymnasium.Env):
         for _ in range(self.frame_skip):
             prev = xl
             try:
-                x = plant_step(u0, u1, u2)
+                xl = plant_step(u0, u1, u2)
             except (ValueError, RuntimeError, ArithmeticError) as exc:
                 reason = "non_finite_state"
                 error = f"{type(exc).__name__}: {exc}"
                 break
-            xl = x.tolist()
             if not math.isfinite(sum(xl)):
                 reason = "non_finite_state"
-                self._record(x, pc, nc, bc, u0, u1, u2, math.nan)
+                self._record(xl, pc, nc, bc, u0, u1, u2, math.nan)
                 break
-            t = xl[0]
+            t = xl[_T]
             if t >= self._next_onset:
                 self._apply_failures(t)
-            if sched.segment_index < last_segment:  # the last segment's commands hold
-                if sig1 is not None:
-                    pc, nc, bc = sched_update(t, {sig1: xl[sig1_i]})
-                elif req:
-                    pc, nc, bc = sched_update(t, {name: xl[i] for name, i in req})
-                else:
-                    pc, nc, bc = sched_update(t, _EMPTY)
-            tp, tn, tb, tu = reward_terms(
-                pc - xl[_P],
-                nc - xl[_NZ],
-                bc - xl[_BETA],
-                (xl[_LS] - prev[_LS]) * inv_dt,
-                (xl[_RS] - prev[_RS]) * inv_dt,
-                (xl[_RUD] - prev[_RUD]) * inv_dt,
-                cfg,
-            )
+            if t >= t_end or (end_check is not None and end_check(xl[end_i])):
+                pc, nc, bc = self._sched.update(t, {name: xl[i] for name, i in self._req})
+                self._arm_schedule()
+                t_end, end_check, end_i = self._segment_end
+            # metrics.reward_terms, inlined: the same operations in the same order (the reward
+            # is bit-for-bit metrics.step_reward; tests/test_env.py checks)
+            ep = (pc - xl[_P]) / p_scale
+            en = (nc - xl[_NZ]) / nz_scale
+            eb = (bc - xl[_BETA]) / beta_scale
+            r0 = (xl[_LS] - prev[_LS]) * inv_dt / l0
+            r1 = (xl[_RS] - prev[_RS]) * inv_dt / l1
+            r2 = (xl[_RUD] - prev[_RUD]) * inv_dt / l2
+            tp = w_p * ep * ep
+            tn = w_nz * en * en
+            tb = w_beta * eb * eb
+            tu = w_rate * (r0 * r0 + r1 * r1 + r2 * r2)
             sp += tp
             sn += tn
             sb += tb
@@ -559,8 +623,7 @@ class F18Env(gymnasium.Env):
             i = self._n
             if i >= self._cap:
                 self._grow()
-            self._hx[i] = x
-            self._hc[i] = (pc, nc, bc, u0, u1, u2, -(tp + tn + tb + tu))
+            _pack_row(self._h, i * _ROW_BYTES, *xl, pc, nc, bc, u0, u1, u2, -(tp + tn + tb + tu))
             self._n = i + 1
             if not (
                 alo <= xl[_ALPHA] <= ahi
@@ -585,21 +648,60 @@ class F18Env(gymnasium.Env):
             sn *= k
             sb *= k
             su *= k
-        pen = cfg.termination_penalty if terminated else 0.0
+        pen = self._reward_config.termination_penalty if terminated else 0.0
         reward = -(sp + sn + sb + su) - pen
         self._cmd = (pc, nc, bc)
         if reason == "non_finite_state":
             obs = self._last_obs.copy()
         else:
             self._last_xl = xl
-            obs = self._observe(xl, pc, nc, bc)
+            # The observation: without sensor noise and with the unbounded signals in bounds
+            # (then commands, angles, surfaces and the errors cannot leave them either), no clip
+            # is needed and the values are packed straight into a new array; otherwise (and
+            # for a value beyond float32) `_observe` draws the noise and clips.
+            p, nz = xl[_P], xl[_NZ]
+            obs = None
+            if self._noise_sd is None and (
+                -1000.0 < p < 1000.0
+                and -1000.0 < xl[_Q] < 1000.0
+                and -1000.0 < xl[_R] < 1000.0
+                and -50.0 < nz < 50.0
+                and xl[_MACH] <= 5.0
+                and -1000.0 <= xl[_ALT] <= 100000.0
+                and xl[_QBAR] <= 20000.0
+            ):
+                psi = xl[_PSI] * _D2R
+                obs = _empty(_NOBS, _F32)
+                try:
+                    _pack_obs(
+                        obs,
+                        0,
+                        pc,
+                        nc,
+                        bc,
+                        pc - p,
+                        nc - nz,
+                        bc - xl[_BETA],
+                        *xl[_OBS_RATES_ANGLES],
+                        math.sin(psi),
+                        math.cos(psi),
+                        nz,
+                        xl[_MACH],
+                        xl[_ALT],
+                        xl[_QBAR],
+                        *xl[_OBS_SURFACES],
+                    )
+                except OverflowError:
+                    obs = None
+            if obs is None:
+                obs = self._observe(xl, pc, nc, bc)
             self._last_obs = obs
         info = {
-            "state": dict(zip(STATE_FIELDS, xl, strict=False)),
+            "state": _state_dict(xl),
             "commands": {"p_cmd_deg_s": pc, "nz_cmd_g": nc, "beta_cmd_deg": bc},
             "failures": self.plant.failures if self._any_failure else {},
             "segment_index": self._sched.segment_index,
-            "time_s": xl[0],
+            "time_s": xl[_T],
             "end_reason": reason,
             "surfaces_cmd_deg": {"left_stabilator": u0, "right_stabilator": u1, "rudder": u2},
             "reward_terms": {
@@ -620,7 +722,14 @@ class F18Env(gymnasium.Env):
                 self._write_acmi()
         return obs, reward, terminated, truncated, info
 
-    def _envelope_exit(self, xl: list[float]) -> str:
+    def _raise_done(self) -> None:
+        if not self._started:
+            raise ResetNeeded("call reset() before step()")
+        raise ResetNeeded(
+            f"the episode has ended (end_reason={self.end_reason!r}); call reset() first"
+        )
+
+    def _envelope_exit(self, xl: Sequence[float]) -> str:
         """The end reason of a state outside the envelope (ground contact first)."""
         if xl[_AGL] < GROUND_CONTACT_AGL_FT:
             return "ground_contact"
@@ -637,16 +746,22 @@ class F18Env(gymnasium.Env):
         return arr.tolist()
 
     @staticmethod
-    def _raise_non_finite(entries) -> None:
+    def _clip_action(a0: float, a1: float, a2: float) -> tuple[float, float, float]:
+        """The entries clipped to [-1, 1]; ``ValueError`` naming any non-finite one."""
+        entries = (a0, a1, a2)
         bad = ", ".join(
             f"[{i}] {ACTION_SURFACES[i]} = {v!r}"
             for i, v in enumerate(entries)
             if not math.isfinite(v)
         )
-        raise ValueError(f"non-finite action entry: {bad}")
+        if bad:
+            raise ValueError(f"non-finite action entry: {bad}")
+        return tuple(-1.0 if a < -1.0 else (1.0 if a > 1.0 else a) for a in entries)
 
     # ----------------------------------------------------------------------- obs, info, record
-    def _observe(self, xl: list[float], pc: float, nc: float, bc: float) -> np.ndarray:
+    def _observe(self, xl: Sequence[float], pc: float, nc: float, bc: float) -> np.ndarray:
+        """The observation: the scenario's sensor noise added, clipped into the bounds (step
+        skips this for a noise-free state in bounds, where the clip changes nothing)."""
         p, q, r = xl[_P], xl[_Q], xl[_R]
         alpha, beta, phi, theta, nz = xl[_ALPHA], xl[_BETA], xl[_PHI], xl[_THETA], xl[_NZ]
         if self._noise_sd is not None:
@@ -688,24 +803,13 @@ class F18Env(gymnasium.Env):
             ),
             dtype=np.float32,
         )
-        # Only sensor noise or an extreme state can leave the bounds (commands, angles, surfaces
-        # and errors built from in-bound values cannot): clip then, skip the ufuncs otherwise.
-        if self._noise_sd is not None or not (
-            -1000.0 < p < 1000.0
-            and -1000.0 < q < 1000.0
-            and -1000.0 < r < 1000.0
-            and -50.0 < nz < 50.0
-            and xl[_MACH] <= 5.0
-            and -1000.0 <= xl[_ALT] <= 100000.0
-            and xl[_QBAR] <= 20000.0
-        ):
-            np.maximum(o, OBS_LOW, out=o)
-            np.minimum(o, OBS_HIGH, out=o)
+        np.maximum(o, OBS_LOW, out=o)
+        np.minimum(o, OBS_HIGH, out=o)
         return o
 
     def _info(self, xl, pc, nc, bc, reason, u, terms) -> dict[str, Any]:
         return {
-            "state": dict(zip(STATE_FIELDS, xl, strict=False)),
+            "state": _state_dict(xl),
             "commands": {"p_cmd_deg_s": pc, "nz_cmd_g": nc, "beta_cmd_deg": bc},
             "failures": self.plant.failures if self._any_failure else {},
             "segment_index": self._sched.segment_index,
@@ -723,24 +827,19 @@ class F18Env(gymnasium.Env):
         i = self._n
         if i >= self._cap:
             self._grow()
-        self._hx[i] = x
-        self._hc[i] = (pc, nc, bc, u0, u1, u2, reward)
+        _pack_row(self._h, i * _ROW_BYTES, *x, pc, nc, bc, u0, u1, u2, reward)
         self._n = i + 1
 
     def _grow(self) -> None:
         """Double the history capacity (amortised O(1) per row)."""
-        self._hx = np.concatenate([self._hx, np.zeros_like(self._hx)])
-        self._hc = np.concatenate([self._hc, np.zeros_like(self._hc)])
-        self._cap = self._hx.shape[0]
+        self._h = np.concatenate([self._h, np.zeros_like(self._h)])
+        self._cap = self._h.shape[0]
 
     def history(self) -> dict[str, np.ndarray]:
         """The episode so far, one row per plant step (row 0 = the reset state; its reward is
         NaN): a dict of 1-D float64 arrays keyed by :data:`HISTORY_FIELDS` (copies)."""
         n = self._n
-        out = {name: self._hx[:n, j].copy() for j, name in enumerate(STATE_FIELDS)}
-        for j, name in enumerate(HISTORY_FIELDS[_NS:]):
-            out[name] = self._hc[:n, j].copy()
-        return out
+        return {name: self._h[:n, j].copy() for j, name in enumerate(HISTORY_FIELDS)}
 
     # ---------------------------------------------------------------------------- render, acmi
     def render(self):
@@ -792,8 +891,6 @@ class F18Env(gymnasium.Env):
             self._write_acmi()
         super().close()
 
-
-_EMPTY: dict[str, float] = {}
 
 _LIMIT_SIGNALS = tuple(
     (name, STATE_INDEX[name]) for name in ("alpha_deg", "beta_deg", "nz_g", "mach", "altitude_ft")

@@ -365,6 +365,100 @@ def test_info_contents_and_reward_from_metrics():
     assert r == pytest.approx(expected[-1], rel=1e-12)
 
 
+@pytest.mark.parametrize("frame_skip", [1, 3])
+def test_reward_is_metrics_step_reward_bit_for_bit(frame_skip):
+    """The env's inlined reward is exactly metrics.step_reward of each plant step, also after
+    the reward config is replaced; the env step's reward is their mean."""
+    cfg = RewardConfig(p_scale_deg_s=7.0, w_beta=0.3, w_rate=0.2, rate_limits_deg_s=(30, 35, 70))
+    env = F18Env("roll-doublet", frame_skip=frame_skip)
+    env.reset(seed=0)
+    rng = np.random.default_rng(frame_skip)
+    rewards = []
+    for k in range(60):
+        if k == 30:
+            env.reward_config = cfg
+        _, r, *_ = env.step(rng.uniform(-0.6, 0.6, 3).astype(np.float32))
+        rewards.append(r)
+    h = {k: v.tolist() for k, v in env.history().items()}
+    for j in range(1, len(h["time_s"])):
+        c = RewardConfig() if j <= 30 * frame_skip else cfg
+        expected = metrics.step_reward(
+            h["p_cmd_deg_s"][j] - h["p_deg_s"][j],
+            h["nz_cmd_g"][j] - h["nz_g"][j],
+            h["beta_cmd_deg"][j] - h["beta_deg"][j],
+            *(
+                (h[name][j] - h[name][j - 1]) * (1.0 / DT)
+                for name in ("left_stab_deg", "right_stab_deg", "rudder_deg")
+            ),
+            c,
+        )
+        assert h["reward"][j] == expected
+    per_env_step = np.reshape(h["reward"][1:], (-1, frame_skip)).mean(axis=1)
+    np.testing.assert_allclose(rewards, per_env_step, rtol=1e-14, atol=0)
+    with pytest.raises(TypeError, match="RewardConfig"):
+        env.reward_config = {"w_p": 1.0}
+
+
+@pytest.mark.parametrize("frame_skip", [1, 3])
+def test_command_schedule_replays_from_history(frame_skip):
+    """The env calls the schedule's update only where a segment may end: replaying update on
+    every recorded plant step gives the recorded commands."""
+    sc = _short(
+        3.0,
+        commands=[
+            {"p_deg_s": 5.0, "nz_g": 1.0, "end_when": "time_s >= 0.1"},
+            {"p_deg_s": -5.0, "nz_g": 2.0, "end_time_s": 0.3},
+            {"p_deg_s": 3.0, "nz_g": 1.5, "end_when": "abs(phi_deg) > 2"},
+            {"p_deg_s": 0.0, "nz_g": 1.2, "end_time_s": 1.5},
+            {"p_deg_s": 0.0, "nz_g": 1.0},
+        ],
+    )
+    env = F18Env(sc, frame_skip=frame_skip)
+    env.reset(seed=0)
+    s = env.trim.stabilator_deg
+    roll = env.surfaces_to_action([s - 2.0, s + 2.0, 0.0])
+    seen = set()
+    while True:
+        *_, term, trunc, info = env.step(roll)
+        seen.add(info["segment_index"])
+        if term or trunc:
+            break
+    assert seen == {0, 1, 2, 3, 4}  # every kind of end was crossed
+    h = env.history()
+    sched = scenarios.CommandSchedule(env.episode.commands.segments)
+    for k in range(h["time_s"].size):
+        p, nz, b = sched.update(float(h["time_s"][k]), {"phi_deg": float(h["phi_deg"][k])})
+        assert (p, nz, b) == (h["p_cmd_deg_s"][k], h["nz_cmd_g"][k], h["beta_cmd_deg"][k])
+
+
+def test_observation_fast_path_matches_clipped_path():
+    """Step packs a noise-free, in-bounds observation itself: the values are those of the
+    general (noise, clip) path."""
+    env = F18Env(_short(2.0, commands=[{"p_deg_s": 20.0, "nz_g": 3.0}]))
+    env.reset(seed=0)
+    rng = np.random.default_rng(3)
+    for _ in range(150):
+        obs, *_, info = env.step(rng.uniform(-0.5, 0.5, 3).astype(np.float32))
+        x = tuple(info["state"].values())
+        c = info["commands"]
+        general = env._observe(x, c["p_cmd_deg_s"], c["nz_cmd_g"], c["beta_cmd_deg"])
+        assert obs.dtype == np.float32 and obs.shape == (len(OBS_FIELDS),) and obs.flags.owndata
+        np.testing.assert_array_equal(obs, general)
+
+
+def test_info_and_obs_stay_valid_after_later_steps():
+    env = F18Env(_short(1.0))
+    env.reset(seed=0)
+    a = np.array([0.2, -0.3, 0.4], np.float32)
+    obs, r, _, _, info = env.step(a)
+    kept = (obs.copy(), r, {k: (dict(v) if isinstance(v, dict) else v) for k, v in info.items()})
+    for _ in range(5):
+        env.step(-a)
+    np.testing.assert_array_equal(obs, kept[0])
+    assert info == kept[2] and info["reward_terms"]["total"] == r
+    assert type(info["state"]) is dict and list(info["state"]) == list(STATE_FIELDS)
+
+
 def test_reward_config_kwarg():
     env = F18Env(_short(1.0), reward=RewardConfig(w_p=0, w_nz=0, w_beta=0, w_rate=0))
     env.reset(seed=0)

@@ -230,3 +230,23 @@ def test_turbulence_is_seeded(plant):
     np.testing.assert_array_equal(a, b)
     assert np.max(np.abs(a[:, I["beta_deg"]] - c[:, I["beta_deg"]])) > 1e-4
     assert np.max(np.abs(a[:, I["beta_deg"]])) > 1e-3
+
+
+def test_step_fast_matches_step_bit_for_bit(plant):
+    """The env's internal step gives the public step's values, and the state readers see it."""
+    rng = np.random.default_rng(5)
+    cmds = rng.uniform(-15.0, 8.0, size=(200, 3))
+    plant.reset(0.6, 10000.0, throttle=1.0)
+    ref = np.array([plant.step(*c) for c in cmds])
+    plant.reset(0.6, 10000.0, throttle=1.0)
+    for k, c in enumerate(cmds):
+        x = plant._step_fast(*c)
+        assert type(x) is tuple and len(x) == len(STATE_FIELDS)
+        np.testing.assert_array_equal(np.array(x), ref[k])
+        if k % 50 == 0:  # the array, the record and the time follow the fast steps
+            np.testing.assert_array_equal(plant.state_array(), ref[k])
+            assert plant.state() == PlantState.from_array(ref[k])
+            assert plant.time_s == ref[k][I["time_s"]]
+    np.testing.assert_array_equal(plant.state_array(), ref[-1])
+    x = plant.step(*cmds[0])  # the public step after fast ones reads afresh
+    np.testing.assert_array_equal(plant.state_array(), x)

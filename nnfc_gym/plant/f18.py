@@ -81,6 +81,9 @@ STATE_FIELDS: tuple[str, ...] = tuple(s[0] for s in _STATE_SPEC)
 STATE_INDEX: dict[str, int] = {name: i for i, name in enumerate(STATE_FIELDS)}
 
 _STATE_SCALE = np.array([s[2] for s in _STATE_SPEC])
+# p, q, r (entries 1-3) are the only entries read in other units (rad/s): _step_fast scales them
+if [(i, s[2]) for i, s in enumerate(_STATE_SPEC) if s[2] != 1.0] != [(1, R2D), (2, R2D), (3, R2D)]:
+    raise ImportError("_step_fast's scaled entries no longer match _STATE_SPEC")
 
 
 @dataclass(frozen=True, slots=True)
@@ -168,6 +171,7 @@ class F18Plant:
         self.dt_s = float(dt_s)
         self._bind(new_fdm(self.dt_s))
         self._x = np.zeros(len(_STATE_SPEC))
+        self._pending: tuple[float, ...] | None = None  # a newer state than _x, from _step_fast
         self._failures: dict[str, dict[str, float]] = {}
         self._turbulence: tuple[str, int, float] = ("none", 0, 0.0)
         self._turbulence_seed: int | None = None
@@ -183,7 +187,11 @@ class F18Plant:
                 raise RuntimeError(f"JSBSim property {name!r} is missing from the F/A-18 model")
             return n
 
-        self._get = [node(prop).get_double_value for _, prop, _ in _STATE_SPEC]
+        nodes = tuple(node(prop) for _, prop, _ in _STATE_SPEC)
+        self._get = [n.get_double_value for n in nodes]
+        self._state_nodes = nodes
+        self._get_double = type(nodes[0]).get_double_value  # unbound: map() calls it from C
+        self._run = fdm.run
         self._set_cmd = tuple(
             node(f"fcs/{_SURFACE_KEY[s]}-cmd-deg").set_double_value for s in SURFACES[:3]
         )
@@ -307,23 +315,52 @@ class F18Plant:
         self._read()
         return self._x.copy()
 
+    def _step_fast(
+        self, left_stab_deg: float, right_stab_deg: float, rudder_deg: float
+    ) -> tuple[float, ...]:
+        """:meth:`step` for a caller that has already checked its commands are finite (they are
+        not checked here), throttle unchanged. Returns the new state as a tuple of floats (the
+        same values as ``step()``'s array, no numpy); the state array is refreshed from it when
+        next read (``state()``, ``state_array()``, ``time_s``)."""
+        s = self._set_cmd
+        s[0](left_stab_deg)
+        s[1](right_stab_deg)
+        s[2](rudder_deg)
+        self._run()
+        xl = list(map(self._get_double, self._state_nodes))
+        xl[1] *= R2D
+        xl[2] *= R2D
+        xl[3] *= R2D
+        x = tuple(xl)
+        self._pending = x
+        return x
+
     def _read(self) -> None:
+        self._pending = None
         x = self._x
         x[:] = [g() for g in self._get]
         x *= _STATE_SCALE
 
+    def _array(self) -> np.ndarray:
+        """The state array, brought up to date with a pending :meth:`_step_fast` state."""
+        xl = self._pending
+        if xl is not None:
+            self._x[:] = xl
+            self._pending = None
+        return self._x
+
     # ----------------------------------------------------------------------------------- state
     def state(self) -> PlantState:
         """The current state as a named record."""
-        return PlantState.from_array(self._x)
+        return PlantState.from_array(self._array())
 
     def state_array(self) -> np.ndarray:
         """The current state as a float64 array ordered as :data:`STATE_FIELDS` (a copy)."""
-        return self._x.copy()
+        return self._array().copy()
 
     @property
     def time_s(self) -> float:
-        return float(self._x[0])
+        return float(self._array()[0])
 
     def __getitem__(self, prop: str) -> float:
         """Read any JSBSim property (for diagnostics, not the step loop)."""
