@@ -81,14 +81,19 @@ def euler_rate_matrix_dot(
 
 
 def body_accel_from_euler_accel(
-    xddot: np.ndarray, omega: np.ndarray, phi_rad: float, theta_rad: float
+    xddot: np.ndarray,
+    omega: np.ndarray,
+    phi_rad: float,
+    theta_rad: float,
+    tdot_omega: np.ndarray | None = None,
 ) -> np.ndarray:
     """Body angular accelerations ``w' = T^-1 (x'' - T' w)`` (rad/s^2) for Euler-angle
-    accelerations ``x''`` at body rates ``w`` (rad/s); ``T^-1`` in closed form."""
-    t = euler_rate_matrix(phi_rad, theta_rad)
-    xdot = t @ omega
-    tdot = euler_rate_matrix_dot(phi_rad, theta_rad, xdot[0], xdot[1])
-    a = xddot - tdot @ omega
+    accelerations ``x''`` at body rates ``w`` (rad/s); ``T^-1`` in closed form.
+    ``tdot_omega`` (``T' w``) may be given when the caller has it."""
+    if tdot_omega is None:
+        xdot = euler_rate_matrix(phi_rad, theta_rad) @ omega
+        tdot_omega = euler_rate_matrix_dot(phi_rad, theta_rad, xdot[0], xdot[1]) @ omega
+    a = xddot - tdot_omega
     sp, cp = math.sin(phi_rad), math.cos(phi_rad)
     st, ct = math.sin(theta_rad), math.cos(theta_rad)
     return np.array([a[0] - st * a[2], cp * a[1] + sp * ct * a[2], -sp * a[1] + cp * ct * a[2]])
@@ -177,16 +182,15 @@ class Signals:
 
 def signals_from_observation(obs: np.ndarray, index: dict[str, int]) -> Signals:
     """Unpack an env observation (``nnfc_gym.env.OBS_FIELDS`` layout, deg) into radians."""
-    o = np.asarray(obs, dtype=float)
-    mach = float(o[index["mach"]])
-    h = float(o[index["altitude_ft"]])
-    vt = mach * sound_speed_fps(h)
+    o = np.asarray(obs, dtype=float).tolist()
+    mach = o[index["mach"]]
+    h = o[index["altitude_ft"]]
     return Signals(
-        p_cmd=float(o[index["p_cmd_deg_s"]]) * D2R,
-        nz_cmd=float(o[index["nz_cmd_g"]]),
-        omega=o[[index["p_deg_s"], index["q_deg_s"], index["r_deg_s"]]] * D2R,
-        alpha=float(o[index["alpha_deg"]]) * D2R,
-        beta=float(o[index["beta_deg"]]) * D2R,
+        p_cmd=o[index["p_cmd_deg_s"]] * D2R,
+        nz_cmd=o[index["nz_cmd_g"]],
+        omega=np.array([o[index["p_deg_s"]], o[index["q_deg_s"]], o[index["r_deg_s"]]]) * D2R,
+        alpha=o[index["alpha_deg"]] * D2R,
+        beta=o[index["beta_deg"]] * D2R,
         euler=np.array(
             [
                 o[index["phi_deg"]] * D2R,
@@ -194,11 +198,11 @@ def signals_from_observation(obs: np.ndarray, index: dict[str, int]) -> Signals:
                 math.atan2(o[index["sin_psi"]], o[index["cos_psi"]]),
             ]
         ),
-        nz=float(o[index["nz_g"]]),
+        nz=o[index["nz_g"]],
         mach=mach,
         altitude_ft=h,
-        qbar_psf=float(o[index["qbar_psf"]]),
-        vt_fps=float(vt),
+        qbar_psf=o[index["qbar_psf"]],
+        vt_fps=mach * sound_speed_fps(h),
     )
 
 
@@ -295,6 +299,7 @@ class CommandAugmentation:
         x = self.attitude(s)
         phi, theta = x[0], x[1]
         t = euler_rate_matrix(phi, theta)
+        self.t = t
         if not self.started:
             self.started = True
             self.x_c = x.copy()

@@ -26,7 +26,7 @@ from agents.cas import (
     CASConfig,
     CommandAugmentation,
     body_accel_from_euler_accel,
-    euler_rate_matrix,
+    euler_rate_matrix_dot,
     signals_from_observation,
     wrap_pi,
 )
@@ -219,7 +219,9 @@ class FeedbackLinearizingPolicy:
         m = self.model
         s = signals_from_observation(obs, _IDX)
         x, x_c, xdot_c, xddot_c = self.cas.update(s)
-        xdot = euler_rate_matrix(x[0], x[1]) @ s.omega
+        t_euler = self.cas.t
+        xdot = t_euler @ s.omega
+        tdot_omega = euler_rate_matrix_dot(x[0], x[1], xdot[0], xdot[1]) @ s.omega
         e = np.asarray(wrap_pi(x_c - x))
         e_dot = xdot_c - xdot
         v = xddot_c + self.kp * e + self.kd * e_dot
@@ -242,7 +244,7 @@ class FeedbackLinearizingPolicy:
             """Moment coefficients the surfaces must add about the CG for Euler-angle
             accelerations ``pseudo`` (Euler's equations, as
             ``F18Model.required_moment_coefficients``, less the alpha-dot terms)."""
-            wdot = body_accel_from_euler_accel(pseudo, w, x[0], x[1])
+            wdot = body_accel_from_euler_accel(pseudo, w, x[0], x[1], tdot_omega)
             return (self._j @ wdot + gyro - thrust_moment) / qs_ref - c_adot
 
         c_req = required(u)
@@ -275,7 +277,7 @@ class FeedbackLinearizingPolicy:
             shortfall = d_des - (act + step)  # deg the surfaces will not reach this step
             b = lin[1] if lin is not None else self.controls.b(math.degrees(s.alpha), s.mach)
             dm = qs_ref * (b @ shortfall)  # lbf ft
-            self.cas.hedge(euler_rate_matrix(x[0], x[1]) @ (self._j_inv @ dm))
+            self.cas.hedge(t_euler @ (self._j_inv @ dm))
         if self.nn2 is not None:
             self.nn2.update(cfg.cas.dt_s, e, e_dot, beta, self.kp, self.kd)
         self.diagnostics = {
