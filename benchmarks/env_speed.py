@@ -5,8 +5,10 @@ trim with the trimmed surfaces held: the raw loop calls ``F18Plant.step`` direct
 loop calls ``F18Env.step`` (frame_skip 1, no render, no ACMI) with the action that maps to the
 trimmed surfaces, i.e. action parsing, command schedule, reward, envelope checks, history,
 observation and info. Repeats alternate raw and env and keep the best of each; resets are not
-timed. Target ratio >= 0.7. Also shown: the plant's internal ``_step_fast`` that the env calls
-(no command checks, no numpy copy), and the env's own time per step over it.
+timed; times are this process's CPU time (``time.process_time``), less sensitive than wall
+time to other load on the machine. Target ratio >= 0.7. Also shown: the plant's internal
+``_step_fast`` that the env calls (no command checks, no numpy copy), and the env's own time
+per step over it.
 
     python benchmarks/env_speed.py [--steps 5000] [--repeats 7]
 """
@@ -39,28 +41,28 @@ def main() -> None:
         env.reset(seed=0)  # trims `plant` at the scenario's condition
         d = env.trim.stabilator_deg
         step = plant.step
-        t = time.perf_counter()
+        t = time.process_time()
         for _ in range(steps):
             step(d, d, 0.0)
-        return time.perf_counter() - t
+        return time.process_time() - t
 
     def fast() -> float:
         env.reset(seed=0)
         d = env.trim.stabilator_deg
         step = plant._step_fast
-        t = time.perf_counter()
+        t = time.process_time()
         for _ in range(steps):
             step(d, d, 0.0)
-        return time.perf_counter() - t
+        return time.process_time() - t
 
     def stepped(e, n=steps) -> float:
         e.reset(seed=0)
         act = e.unwrapped.trim_action
         step = e.step
-        t = time.perf_counter()
+        t = time.process_time()
         for _ in range(n):
             step(act)
-        return time.perf_counter() - t
+        return time.process_time() - t
 
     n4 = min(steps // 4, skip4.max_episode_steps - 1)
     best = {"raw": 0.0, "fast": 0.0, "env": 0.0, "make": 0.0, "skip4": 0.0}
@@ -71,10 +73,10 @@ def main() -> None:
         best["make"] = max(best["make"], steps / stepped(wrapped))
         best["skip4"] = max(best["skip4"], 4 * n4 / stepped(skip4, n4))  # plant steps/s
 
-    t = time.perf_counter()
+    t = time.process_time()
     for i in range(20):
         env.reset(seed=i)
-    reset_ms = (time.perf_counter() - t) / 20 * 1e3
+    reset_ms = (time.process_time() - t) / 20 * 1e3
 
     r = best["raw"]
     print(

@@ -3,6 +3,8 @@
 Both fly the same model at the same dt from the same trimmed state: the raw loop only calls
 ``fdm.run()``; the plant loop calls ``F18Plant.step`` (three surface commands through cached
 property nodes, the run, and the state read into a numpy array). Target ratio >= 0.5.
+Times are this process's CPU time (``time.process_time``), so other load on the machine
+moves them less than wall time would.
 
     python benchmarks/plant_speed.py [--steps 20000] [--repeats 5]
 """
@@ -18,9 +20,9 @@ from nnfc_gym.plant import F18Plant
 def best_rate(fn, steps: int, repeats: int) -> float:
     best = 0.0
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = time.process_time()
         fn(steps)
-        best = max(best, steps / (time.perf_counter() - t))
+        best = max(best, steps / (time.process_time() - t))
     return best
 
 

@@ -5,7 +5,8 @@ Per-call time: each agent replays the same 2,000 observations recorded from a cl
 exact inversion alongside NN1 is switched off (``exact_alongside=False``) so the figure is the
 controller's own cost. Real-time factor: simulated seconds over wall seconds for the whole
 30 s ``high-g-turn`` flown by the agent in the env (one core). Targets for ``nn1+nn2``:
-under 100 us per call; closed loop at least 100x faster than real time.
+under 100 us per call; closed loop at least 100x faster than real time. Times are this
+process's CPU time (``time.process_time``: one core, robust to other load).
 
     python benchmarks/policy_speed.py [--agents nn1+nn2,nn1,ndi] [--repeats 3]
 """
@@ -40,10 +41,10 @@ def per_call_us(name: str, observations: list[np.ndarray], repeats: int) -> floa
     best = float("inf")
     for _ in range(repeats):
         agent.reset()
-        t = time.perf_counter()
+        t = time.process_time()
         for o in observations:
             agent.predict(o)
-        best = min(best, (time.perf_counter() - t) / len(observations) * 1e6)
+        best = min(best, (time.process_time() - t) / len(observations) * 1e6)
     return best
 
 
@@ -53,13 +54,13 @@ def real_time_factor(name: str) -> tuple[float, str]:
     env = gym.make("nnfc_gym/F18-v0", scenario="high-g-turn").unwrapped
     obs, _ = env.reset(seed=0)
     agent.reset()
-    t = time.perf_counter()
+    t = time.process_time()
     while True:
         a, _ = agent.predict(obs)
         obs, _, term, trunc, info = env.step(a)
         if term or trunc:
             break
-    wall = time.perf_counter() - t
+    wall = time.process_time() - t
     return info["time_s"] / wall, info["end_reason"]
 
 
