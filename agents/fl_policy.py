@@ -140,7 +140,8 @@ class FeedbackLinearizingPolicy:
         gains = self.config.cas.attitude_gains
         self.kp, self.kd = np.asarray(gains.kp, float), np.asarray(gains.kd, float)
         self.nn2 = NN2(self.config.nn2) if self.config.adapt else None
-        self.diagnostics: dict[str, Any] = {}
+        self._last: tuple | None = None
+        self._diagnostics: dict[str, Any] | None = None
         m = self.model
         self._j = m.inertia_slug_ft2
         self._j_inv = np.linalg.inv(self._j)
@@ -159,6 +160,16 @@ class FeedbackLinearizingPolicy:
         self._thrust_key = (math.nan, math.nan)
         self._thrust = 0.0
         self.reset()
+
+    def _control_derivatives(self, s) -> np.ndarray:
+        """Control derivatives for the hedge, refreshed when alpha or Mach have moved by more
+        than 0.2 deg or 0.005 (they vary slowly; the lookup is a noticeable per-step cost)."""
+        a, m = math.degrees(s.alpha), s.mach
+        ka, km = self._b_key
+        if not (abs(a - ka) <= 0.2 and abs(m - km) <= 0.005):
+            self._b = self.controls.b(a, m)
+            self._b_key = (a, m)
+        return self._b
 
     def _alphadot_coefficients(self, s) -> np.ndarray:
         """Moment coefficients of the model's alpha-dot terms, alpha-dot from the observed
@@ -184,13 +195,15 @@ class FeedbackLinearizingPolicy:
         return self._thrust
 
     def reset(self) -> None:
+        self._b_key = (math.nan, math.nan)
         self._alpha_prev = math.nan
         self._alphadot = 0.0
         self._thrust_key = (math.nan, math.nan)
         self.cas.reset()
         if self.nn2 is not None:
             self.nn2.reset()
-        self.diagnostics = {}
+        self._last = None
+        self._diagnostics = None
 
     def predict(
         self,
@@ -275,22 +288,38 @@ class FeedbackLinearizingPolicy:
             act = obs[_ACT_IDX]
             step = np.minimum(np.maximum((d - act) * self._lag_dt, -self._rate_dt), self._rate_dt)
             shortfall = d_des - (act + step)  # deg the surfaces will not reach this step
-            b = lin[1] if lin is not None else self.controls.b(math.degrees(s.alpha), s.mach)
+            b = lin[1] if lin is not None else self._control_derivatives(s)
             dm = qs_ref * (b @ shortfall)  # lbf ft
             self.cas.hedge(t_euler @ (self._j_inv @ dm))
         if self.nn2 is not None:
             self.nn2.update(cfg.cas.dt_s, e, e_dot, beta, self.kp, self.kd)
-        self.diagnostics = {
-            "v": v,
-            "u": u,
-            "u_ad": np.array(u_ad, dtype=float),
-            "nn2_weight_norms": None if self.nn2 is None else self.nn2.weight_norms,
-            "nn2_converged": None if nn2_info is None else nn2_info["converged"],
-            "deflections_deg": d,
-            "nn1_deflections_deg": nn1_d,
-            "exact_deflections_deg": exact,
-            "attitude_error_rad": e,
-            "omega_cmd_rad_s": self.cas.omega_c.copy(),
-            "nz_ref_g": self.cas.nz_m,
-        }
+        self._last = (v, u, u_ad, nn2_info, d, nn1_d, exact, e, self.cas.omega_c, self.cas.nz_m)
+        self._diagnostics = None
         return ((d - _CENTER) / _HALF).astype(np.float32)
+
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """Internals of the last step (built on first access): pseudo-controls ``v`` and ``u``
+        and ``u_ad`` (rad/s^2, phi/theta/psi channels), ``nn2_weight_norms``,
+        ``nn2_converged``, the applied ``deflections_deg``, ``nn1_deflections_deg`` and
+        ``exact_deflections_deg`` (left stab, right stab, rudder), ``attitude_error_rad``,
+        ``omega_cmd_rad_s`` and ``nz_ref_g``. Empty before the first step."""
+        if self._diagnostics is None:
+            if self._last is None:
+                self._diagnostics = {}
+            else:
+                v, u, u_ad, nn2_info, d, nn1_d, exact, e, omega_c, nz_m = self._last
+                self._diagnostics = {
+                    "v": v,
+                    "u": u,
+                    "u_ad": np.array(u_ad, dtype=float),
+                    "nn2_weight_norms": None if self.nn2 is None else self.nn2.weight_norms,
+                    "nn2_converged": None if nn2_info is None else nn2_info["converged"],
+                    "deflections_deg": d,
+                    "nn1_deflections_deg": nn1_d,
+                    "exact_deflections_deg": exact,
+                    "attitude_error_rad": e,
+                    "omega_cmd_rad_s": omega_c,
+                    "nz_ref_g": nz_m,
+                }
+        return self._diagnostics
