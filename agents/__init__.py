@@ -31,6 +31,8 @@ _DESCRIPTIONS = {
     "ndi": "the same CAS with the exact model inversion each step (the paper's reference)",
     "gain-scheduled": "classical CAS: LQR with integral action on JSBSim linearizations, "
     "gains scheduled in Mach and altitude",
+    "ppo": "Stable-Baselines3 PPO trained on rl-train (needs the rl extra)",
+    "sac": "Stable-Baselines3 SAC trained on rl-train (needs the rl extra)",
 }
 
 
@@ -61,11 +63,28 @@ def _gain_scheduled(**options: Any) -> Policy:
     return make_gain_scheduled(**options)
 
 
+def _learned(algo: str) -> Callable[..., Policy]:
+    def build(**options: Any) -> Policy:
+        try:
+            import stable_baselines3  # noqa: F401
+        except ImportError as exc:
+            raise ImportError(
+                f"agent {algo!r} needs the rl extra: pip install 'nnfc-gym[rl]'"
+            ) from exc
+        import agents.rl as rl
+
+        return getattr(rl, f"make_{algo}")(**options)
+
+    return build
+
+
 _REGISTRY: dict[str, Callable[..., Policy]] = {
     "nn1+nn2": _feedback_linearizing("nn1+nn2", "nn1", True),
     "nn1": _feedback_linearizing("nn1", "nn1", False),
     "ndi": _feedback_linearizing("ndi", "exact", False),
     "gain-scheduled": _gain_scheduled,
+    "ppo": _learned("ppo"),
+    "sac": _learned("sac"),
 }
 
 

@@ -7,7 +7,8 @@
 Training: ``rl-train`` (random initial condition, random p / nz command segments, no failures)
 with ``frame_skip`` plant steps per decision (default 4: 0.0232 s, 43 Hz), in ``SubprocVecEnv``
 (PPO, ``--n-envs`` processes) or ``DummyVecEnv`` (SAC, one env), inside ``VecNormalize``
-(running observation normalisation; reward scaling by the running return std, by default).
+(running observation normalisation; PPO's reward scaled by the running return std, SAC's by a
+fixed 0.1).
 The agent's action is an increment on the surfaces' current positions (symmetric and
 differential stabilator, rudder: :class:`agents.rl.wrappers.IncrementalActions`), so a zero
 action holds the surfaces and the policy acts through the surface rates (integral action).
@@ -88,8 +89,12 @@ DEFAULT_HYPERPARAMETERS: dict[str, dict[str, Any]] = {
 }
 """SB3 keyword arguments per algorithm (``--set KEY=VALUE`` overrides; JSON values)."""
 
-DEFAULT_NORM_REWARD = {"ppo": True, "sac": True}
+DEFAULT_NORM_REWARD = {"ppo": True, "sac": False}
 """Whether ``VecNormalize`` also scales rewards (by a running return std), per algorithm."""
+
+DEFAULT_REWARD_SCALE = {"ppo": 1.0, "sac": 0.1}
+"""Fixed training-reward multiplier per algorithm (SAC: a fixed scale instead of the running
+one, whose drift its replay buffer would see; the two did equally within 2e5 steps)."""
 
 EVAL_SEED_OFFSET = 10_000
 """Held-out evaluation episodes are drawn by an env seeded ``seed + EVAL_SEED_OFFSET``."""
@@ -436,7 +441,7 @@ def train(
     checkpoint_freq: int = 0,
     termination_penalty: float | None = None,
     norm_reward: bool | None = None,
-    reward_scale: float = 1.0,
+    reward_scale: float | None = None,
     scenario: str = "rl-train",
     eval_scenario: str = "high-g-turn",
     final_eval_episodes: int = 5,
@@ -483,6 +488,7 @@ def train(
     if termination_penalty is None:
         termination_penalty = DEFAULT_TERMINATION_PENALTY
     norm_reward = DEFAULT_NORM_REWARD[algo] if norm_reward is None else bool(norm_reward)
+    reward_scale = DEFAULT_REWARD_SCALE[algo] if reward_scale is None else float(reward_scale)
     reward = training_reward(termination_penalty)
     plant_dt_s = scenarios.load(scenario).dt_s
     if progress_bar is None:
@@ -615,10 +621,9 @@ def train(
         "reward_scale": reward_scale,
         "reward": asdict(reward),
         "reward_shaping": (
-            "env tracking cost (RewardConfig defaults) with termination_penalty subtracted on a "
-            "terminating step; reward normalised by VecNormalize" if norm_reward else
-            "env tracking cost (RewardConfig defaults) with termination_penalty subtracted on a "
-            "terminating step; reward not normalised"
+            "env tracking cost (RewardConfig defaults) minus termination_penalty on a "
+            f"terminating step, times reward_scale {reward_scale:g}; VecNormalize reward "
+            f"scaling {'on' if norm_reward else 'off'}; Monitor/eval returns are unscaled"
         ),
         "normalization": norm,
         "wall_time_s": wall,
@@ -702,10 +707,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--norm-reward",
         action=argparse.BooleanOptionalAction,
         default=None,
-        help="VecNormalize reward scaling (default: on)",
+        help="VecNormalize reward scaling (default: on for PPO, off for SAC)",
     )
     ap.add_argument(
-        "--reward-scale", type=float, default=1.0, help="training reward multiplier (after shaping)"
+        "--reward-scale",
+        type=float,
+        default=None,
+        help="training reward multiplier after shaping (default: PPO 1, SAC 0.1)",
     )
     ap.add_argument("--scenario", default="rl-train", help="training scenario")
     ap.add_argument("--eval-scenario", default="high-g-turn")

@@ -1,0 +1,223 @@
+"""The learned baselines (agents.rl): training end to end, loading, the frame-skip hold and the
+shipped PPO / SAC agents on high-g-turn."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from agents.rl import policies, train
+from agents.rl.policies import RLPolicy, make_ppo, make_sac
+from agents.rl.wrappers import (
+    INCREMENT_DEG,
+    ActionHold,
+    IncrementalActions,
+    hold_steps,
+    incremental_to_env_action,
+)
+from nnfc_gym.env import F18Env
+
+
+# ------------------------------------------------------------------------------ hold logic
+class _CountingModel:
+    """Stands in for an SB3 model: action = [k, -k, 0] / 100 on its k-th call per row."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+        self.inputs: list[np.ndarray] = []
+
+    def predict(self, obs, deterministic=True):
+        self.calls += 1
+        self.inputs.append(np.array(obs))
+        k = self.calls / 100.0
+        return np.tile([k, -k, 0.0], (obs.shape[0], 1)).astype(np.float32), None
+
+
+def _policy(hold: int) -> tuple[RLPolicy, _CountingModel]:
+    m = _CountingModel()
+    return RLPolicy("t", m, np.zeros(22), np.ones(22), hold=hold), m
+
+
+def test_hold_repeats_each_action_for_hold_calls():
+    pol, m = _policy(4)
+    obs = np.zeros(22, dtype=np.float32)
+    acts = [pol.predict(obs)[0] for _ in range(10)]
+    assert m.calls == 3  # calls 0, 4, 8
+    assert all(np.array_equal(a, acts[0]) for a in acts[:4])
+    assert all(np.array_equal(a, acts[4]) for a in acts[4:8])
+    assert not np.array_equal(acts[3], acts[4])
+    assert acts[0].shape == (3,) and acts[0].dtype == np.float32
+
+
+def test_hold_restarts_on_reset_and_episode_start():
+    pol, m = _policy(4)
+    obs = np.zeros(22, dtype=np.float32)
+    pol.predict(obs)
+    pol.predict(obs)
+    pol.reset()
+    pol.predict(obs)  # decides anew
+    assert m.calls == 2
+    pol.predict(obs, episode_start=np.array([True]))  # decides anew
+    assert m.calls == 3
+    for _ in range(3):
+        pol.predict(obs, episode_start=np.array([False]))
+    assert m.calls == 3
+    pol.predict(obs)
+    assert m.calls == 4
+
+
+def test_hold_is_per_row_for_batches():
+    h = ActionHold(3)
+    assert h.due(None, 2).all()
+    h.store(np.array([True, True]), np.array([[0.1, 0, 0], [0.2, 0, 0]]))
+    h.current()
+    mask = h.due(np.array([False, True]), 2)  # row 1 starts an episode
+    assert mask.tolist() == [False, True]
+    h.store(mask, np.array([[0.5, 0, 0]]))
+    a = h.current()
+    assert a[:, 0] == pytest.approx([0.1, 0.5])
+
+
+def test_hold_one_decides_every_call_and_normalizes():
+    m = _CountingModel()
+    mean, var = np.full(22, 2.0), np.full(22, 4.0)
+    pol = RLPolicy("t", m, mean, var, hold=1, clip_obs=1.0)
+    obs = np.full(22, 4.0, dtype=np.float32)
+    for _ in range(3):
+        pol.predict(obs)
+    assert m.calls == 3
+    assert m.inputs[0] == pytest.approx(np.ones((1, 22)), abs=1e-6)  # (4 - 2) / 2, clipped at 1
+
+
+def test_hold_steps_from_control_steps():
+    assert hold_steps(0.0232, 0.0058) == (4, None)
+    assert hold_steps(0.0232, 0.0232) == (1, None)
+    assert hold_steps(0.0232, 0.0116) == (2, None)
+    hold, problem = hold_steps(0.0232, 0.0464)  # env slower than training: off-design
+    assert hold == 1 and "not a whole" in problem
+    hold, problem = hold_steps(0.0232, 0.01)
+    assert hold == 2 and problem is not None
+    with pytest.raises(ValueError):
+        hold_steps(0.0232, 0.0)
+
+
+def test_incremental_action_moves_surfaces_from_their_positions():
+    env = F18Env("high-g-turn")
+    obs, _ = env.reset(seed=0)
+    np.testing.assert_allclose(
+        incremental_to_env_action(np.zeros(3), obs), env.trim_action, atol=1e-6
+    )
+    ks, kd, kr = INCREMENT_DEG
+    deg = env.action_to_surfaces(incremental_to_env_action(np.array([0.5, 0.25, -1.0]), obs))
+    pos = obs[19:22].astype(float)
+    np.testing.assert_allclose(
+        deg - pos, [0.5 * ks + 0.25 * kd, 0.5 * ks - 0.25 * kd, -kr], atol=1e-4
+    )
+    both = incremental_to_env_action(np.zeros((2, 3)), np.stack([obs, obs]))
+    assert both.shape == (2, 3) and both.dtype == np.float32
+    assert np.all(np.abs(incremental_to_env_action(np.full(3, 1e3), obs)) <= 1.0)
+
+
+def test_held_policy_at_frame_skip_1_flies_as_trained_at_frame_skip_4():
+    """RLPolicy with hold 4 on a frame_skip 1 env makes the same decisions on the same states as
+    the network on the training env (IncrementalActions over frame_skip 4)."""
+    rng = np.random.default_rng(0)
+    w = rng.normal(scale=0.3, size=(22, 3))
+
+    class Linear:
+        def predict(self, obs, deterministic=True):
+            return np.tanh(obs @ w).astype(np.float32), None
+
+    mean, var = np.asarray(F18Env("high-g-turn").reset(seed=0)[0], float), np.full(22, 4.0)
+    pol = RLPolicy("b", Linear(), mean, var, hold=4, increment_deg=INCREMENT_DEG)
+    e4 = IncrementalActions(F18Env("high-g-turn", frame_skip=4))
+    e1 = F18Env("high-g-turn", frame_skip=1)
+    o4, _ = e4.reset(seed=0)
+    o1, _ = e1.reset(seed=0)
+    for _ in range(50):
+        o4, *_ = e4.step(Linear().predict(pol.normalize(o4[None]))[0][0])
+        for _ in range(4):
+            o1, *_ = e1.step(pol.predict(o1)[0])
+    np.testing.assert_array_equal(o1, o4)
+    assert not np.allclose(o1[19:22], e1.trim.stabilator_deg)  # the surfaces did move
+
+
+# -------------------------------------------------------------------------- train end to end
+def _fly_some(policy, steps: int = 300) -> None:
+    env = F18Env("high-g-turn")
+    obs, _ = env.reset(seed=0)
+    policy.reset()
+    for _ in range(steps):
+        action, _ = policy.predict(obs)
+        assert action.shape == (3,) and np.all(np.isfinite(action))
+        assert np.all(np.abs(action) <= 1.0)
+        obs, _r, term, trunc, _info = env.step(action)
+        if term or trunc:
+            break
+
+
+@pytest.mark.parametrize(
+    ("algo", "extra"),
+    [
+        ("ppo", ["--n-envs", "2", "--set", "n_steps=512", "--set", "batch_size=128"]),
+        ("sac", ["--set", "learning_starts=300", "--set", "batch_size=64"]),
+    ],
+)
+def test_train_save_load_fly(tmp_path, algo, extra):
+    out = tmp_path / algo
+    argv = ["--algo", algo, "--timesteps", "1024", "--seed", "1", "--out", str(out)]
+    argv += ["--eval-freq", "1024", "--eval-episodes", "1", "--checkpoint-freq", "512"]
+    argv += ["--final-eval-episodes", "1", "--no-progress-bar", "--quiet", *extra]
+    assert train.main(argv) == 0
+    rec = json.loads((out / "training.json").read_text())
+    for key in train.REQUIRED_KEYS:
+        assert key in rec, key
+    assert rec["algo"] == algo and rec["seed"] == 1 and rec["timesteps"] >= 1024
+    assert rec["frame_skip"] == 4 and rec["control_dt_s"] == pytest.approx(4 * 0.0058)
+    assert rec["reward"]["termination_penalty"] > 0
+    assert rec["steps_per_s"] > 0 and rec["wall_time_s"] > 0
+    assert rec["versions"]["nnfc_gym"] == rec["nnfc_gym_version"]
+    assert len(rec["normalization"]["obs_mean"]) == 22
+    assert set(rec["evaluations"]) == {"eval_heldout", "eval_high_g"}
+    assert rec["evaluations"]["eval_high_g"], "no periodic evaluation ran"
+    assert rec["final_evaluation"]["high-g-turn"]["end_reason"] is not None
+    assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    checkpoints = sorted(
+        (out / "checkpoints").glob(f"{algo}_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1])
+    )
+    assert checkpoints and checkpoints[0].with_suffix(".json").is_file()
+    assert not list(out.glob(".*.tmp"))
+
+    make = make_ppo if algo == "ppo" else make_sac
+    pol = make(path=out)
+    assert pol.name == algo and pol.hold == 4
+    _fly_some(pol)
+    pol2 = make(path=out / "model.zip", dt_s=0.0232)  # an env at frame_skip 4
+    assert pol2.hold == 1
+    assert make(path=checkpoints[0]).record["timesteps"] == 512
+    with pytest.raises(TypeError):
+        make(path=out, nonsense=1)
+    with pytest.raises(ValueError):
+        (make_sac if algo == "ppo" else make_ppo)(path=out)
+
+
+# --------------------------------------------------------------------------- shipped agents
+@pytest.mark.parametrize("make", [make_ppo, make_sac], ids=["ppo", "sac"])
+def test_shipped_agent_flies_high_g_turn(make):
+    name = make.__name__.removeprefix("make_")
+    if not (policies.DATA_DIR / f"{name}.zip").is_file():
+        pytest.skip(f"agents/data/{name}.zip not shipped")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # dt_s 0.0058 is an exact hold: no warning
+        pol = make(dt_s=0.0058)
+    assert pol.name == name and pol.hold == 4
+    for key in train.REQUIRED_KEYS:
+        assert key in pol.record, key
+    assert (policies.DATA_DIR / f"{name}.zip").stat().st_size < 5e6
+    r = train.fly(pol, "high-g-turn", max_steps=500)
+    assert r["steps"] == 500 and r["actions_finite_in_box"]
