@@ -338,4 +338,7 @@ class CommandAugmentation:
         self.x_c = self.x_c + xdot_c * dt
         if not self.h.any() and not self.h_dot.any():
             return x, self.x_c, self.xdot_c, self.xddot_c
-        return x, self.x_c + self.h, self.xdot_c + self.h_dot, self.xddot_c + self._h_ddot
+        # The hedge enters through its states only: feeding h'' (which holds this step's
+        # shortfall) straight into the acceleration command closes an algebraic loop of gain
+        # about -1 per step that oscillates between the surface limits and diverges.
+        return x, self.x_c + self.h, self.xdot_c + self.h_dot, self.xddot_c
