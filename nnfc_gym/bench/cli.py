@@ -304,3 +304,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:  # a second Ctrl-C while writing the outputs (each file is whole)
         print("nnfc-bench: interrupted", file=sys.stderr)
         return 130
+
+
+def console() -> None:
+    """Entry point of the ``nnfc-bench`` script and ``python -m nnfc_gym.bench``.
+
+    After a Ctrl-C the results of the finished runs are already written (each file whole);
+    the process then leaves at once with ``os._exit``, because Python's exit handlers join the
+    process pool's threads and can wait on a worker stopped in the middle of a JSBSim step."""
+    code = main()
+    if code == 130:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
+    raise SystemExit(code)
