@@ -33,6 +33,7 @@ from agents.cas import (
 from agents.ndi import control_linearization, exact_deflections
 from agents.nn1 import NN1
 from agents.nn2 import NN2, NN2Config
+from agents.policy import StatefulPolicy
 from nnfc_gym.env import ACTION_SURFACES, OBS_FIELDS
 from nnfc_gym.plant import SURFACE_LIMITS_DEG, SURFACE_RATE_LIMITS_DEG_S, F18Model, flight_condition
 
@@ -121,7 +122,7 @@ class FLConfig:
     out of the attitude reference (:meth:`agents.cas.CommandAugmentation.hedge`)."""
 
 
-class FeedbackLinearizingPolicy:
+class FeedbackLinearizingPolicy(StatefulPolicy):
     """Kim & Calise's CAS on the env's observation; Stable-Baselines3-style ``predict``.
 
     Stateful: it keeps the CAS integrators and NN2's weights across calls and resets them at
@@ -204,28 +205,6 @@ class FeedbackLinearizingPolicy:
             self.nn2.reset()
         self._last = None
         self._diagnostics = None
-
-    def predict(
-        self,
-        observation: np.ndarray,
-        state: Any = None,
-        episode_start: np.ndarray | None = None,
-        deterministic: bool = True,
-    ) -> tuple[np.ndarray, Any]:
-        """Action in [-1, 1]^3 for one observation (a batch of one is accepted too)."""
-        obs = np.asarray(observation, dtype=float)
-        batched = obs.ndim == 2
-        if batched:
-            if obs.shape[0] != 1:
-                raise ValueError("this policy is stateful: give one observation at a time")
-            obs = obs[0]
-        if episode_start is not None and bool(np.asarray(episode_start).ravel()[0]):
-            self.reset()
-        if not np.all(np.isfinite(obs)):
-            bad = [OBS_FIELDS[i] for i in np.flatnonzero(~np.isfinite(obs))]
-            raise ValueError(f"non-finite observation entries: {bad}")
-        action = self._step(obs)
-        return (action[None, :] if batched else action), state
 
     def _step(self, obs: np.ndarray) -> np.ndarray:
         cfg = self.config

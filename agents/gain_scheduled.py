@@ -109,7 +109,7 @@ from typing import Any
 import numpy as np
 from scipy.linalg import expm, solve_continuous_are
 
-from agents.policy import Policy
+from agents.policy import Policy, StatefulPolicy
 from nnfc_gym.env import ACTION_SURFACES, OBS_FIELDS
 from nnfc_gym.plant import SURFACE_LIMITS_DEG, F18Plant, TrimError, trim_level_flight
 from nnfc_gym.plant.atmosphere import sound_speed_fps
@@ -976,7 +976,7 @@ _OBS_ORDER = (
 _OBS_PICK = [_IDX[n] for n in _OBS_ORDER]
 
 
-class GainScheduledPolicy:
+class GainScheduledPolicy(StatefulPolicy):
     """The gain-scheduled LQR CAS on the env's observation; Stable-Baselines3-style
     ``predict``. Stateful (prefilters, integrators): ``reset()`` or ``episode_start`` clears
     it. ``diagnostics`` holds the last step's commanded deflections (deg), integrator states,
@@ -1000,31 +1000,6 @@ class GainScheduledPolicy:
         self.z_nz = 0.0
         self.z_lat = np.zeros(2)
         self.diagnostics = {}
-
-    def predict(
-        self,
-        observation: np.ndarray,
-        state: Any = None,
-        episode_start: np.ndarray | None = None,
-        deterministic: bool = True,
-    ) -> tuple[np.ndarray, Any]:
-        """Action in [-1, 1]^3 for one observation (a batch of one is accepted too);
-        ``state`` is passed through unchanged."""
-        obs = np.asarray(observation, dtype=float)
-        batched = obs.ndim == 2
-        if batched:
-            if obs.shape[0] != 1:
-                raise ValueError("this policy is stateful: give one observation at a time")
-            obs = obs[0]
-        if obs.shape != (len(OBS_FIELDS),):
-            raise ValueError(f"observation must have shape ({len(OBS_FIELDS)},), got {obs.shape}")
-        if episode_start is not None and bool(np.asarray(episode_start).ravel()[0]):
-            self.reset()
-        if not np.all(np.isfinite(obs)):
-            bad = [OBS_FIELDS[i] for i in np.flatnonzero(~np.isfinite(obs))]
-            raise ValueError(f"non-finite observation entries: {bad}")
-        action = self._step(obs)
-        return (action[None, :] if batched else action), state
 
     def _step(self, obs: np.ndarray) -> np.ndarray:
         cfg = self.config
