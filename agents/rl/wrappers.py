@@ -105,6 +105,20 @@ class IncrementalActions(gymnasium.Wrapper):
         return obs, reward, terminated, truncated, info
 
 
+class SlimInfo(gymnasium.Wrapper):
+    """Passes on only ``info["end_reason"]`` (what ``Monitor`` and the training need). The
+    env's full ``info`` (truth state, commands, reward terms) would otherwise be pickled
+    through the ``SubprocVecEnv`` pipe at every step, a cost larger than the plant's."""
+
+    def reset(self, **kwargs: Any):
+        obs, info = self.env.reset(**kwargs)
+        return obs, {"end_reason": info.get("end_reason")}
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        return obs, reward, terminated, truncated, {"end_reason": info.get("end_reason")}
+
+
 def training_reward(termination_penalty: float = DEFAULT_TERMINATION_PENALTY) -> RewardConfig:
     """The training reward: the env's default tracking cost (``RewardConfig``) plus a
     ``termination_penalty`` (reward units) on a terminating step."""
@@ -120,11 +134,13 @@ def make_env(
     monitor: bool = True,
     incremental: bool = True,
     reward_scale: float = 1.0,
+    slim_info: bool = True,
 ) -> gymnasium.Env:
     """An ``F18Env`` on ``scenario`` at ``frame_skip`` plant steps per env step, with ``reward``
     (default :func:`training_reward`), with :class:`IncrementalActions` (``incremental``),
     optionally in a ``Monitor`` (which records the unscaled return) and then multiplying the
-    reward by ``reward_scale`` (1: none); ``seed`` seeds the action
+    reward by ``reward_scale`` (1: none); with ``slim_info`` only ``info["end_reason"]`` is
+    passed on (:class:`SlimInfo`); ``seed`` seeds the action
     space (the env itself is seeded by its first ``reset(seed=...)``, which the VecEnv does)."""
     from nnfc_gym.env import F18Env
 
@@ -135,6 +151,8 @@ def make_env(
     env: gymnasium.Env = F18Env(scenario, frame_skip=frame_skip, reward=reward)
     if incremental:
         env = IncrementalActions(env)
+    if slim_info:
+        env = SlimInfo(env)
     if seed is not None:
         env.action_space.seed(seed)
     if monitor:
