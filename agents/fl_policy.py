@@ -47,28 +47,6 @@ RUDDER_LAG_RAD_S = 40.0
 _ACT_IDX = [_IDX["left_stab_deg"], _IDX["right_stab_deg"], _IDX["rudder_deg"]]
 
 
-class AlphaDotTable:
-    """Moment coefficients about the CG per unit ``alphadot c / 2V`` (the model's CLadot and
-    Cmadot terms) against alpha (deg), from the model; the inversion removes this known part
-    of the moment, with alpha-dot estimated from the observed alpha."""
-
-    def __init__(self, model: F18Model):
-        self.alpha = np.arange(-14.0, 90.5, 1.0)
-        half_chord = model.chord_ft / 2.0  # vt with c / 2V = 1
-        kw = dict(beta_deg=0.0, mach=0.3, p_rad_s=0.0, q_rad_s=0.0, r_rad_s=0.0,
-                  left_stab_deg=0.0, right_stab_deg=0.0, rudder_deg=0.0, qbar_psf=100.0,
-                  vt_fps=half_chord)  # fmt: skip
-        with_ad = model.aero(alpha_deg=self.alpha, alphadot_rad_s=1.0, **kw).coeff_moment_cg
-        without = model.aero(alpha_deg=self.alpha, alphadot_rad_s=0.0, **kw).coeff_moment_cg
-        self.table = (with_ad - without).T.copy()  # (3, n_alpha)
-
-    def coefficients(self, alpha_deg: float, alphadot_hat: float) -> np.ndarray:
-        """(3,) moment coefficients of the alpha-dot terms at ``alphadot c / 2V``."""
-        return (
-            np.array([np.interp(alpha_deg, self.alpha, row) for row in self.table]) * alphadot_hat
-        )
-
-
 class ControlDerivativeTable:
     """Moment-coefficient derivatives about the CG per degree of (left stab, right stab,
     rudder), tabulated over alpha -14..40 deg and Mach 0.1..1.6 from the model (zero rates
@@ -112,10 +90,6 @@ class FLConfig:
     nn2: NN2Config = field(default_factory=NN2Config)
     exact_alongside: bool = True
     """Also compute the exact inversion of ``v`` each step (diagnostics, Figs. 8-9)."""
-    alphadot: bool = False
-    """Remove the model's alpha-dot moment terms from the required moments, alpha-dot
-    estimated from the observed alpha (the paper's plant has them too)."""
-    alphadot_filter_s: float = 0.03
     hedging: bool = True
     """Pseudo-control hedging (beyond the paper; Johnson & Calise 2000): the part of the
     pseudo-control the rate- and position-limited actuators cannot deliver in a step is taken
@@ -151,9 +125,6 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self._lag_dt = 1.0 - np.exp(-lags * dt)
         self._rate_dt = np.array([SURFACE_RATE_LIMITS_DEG_S[a] for a in ACTION_SURFACES]) * dt
         self.controls = ControlDerivativeTable(m)
-        self.alphadot = AlphaDotTable(m)
-        self._alpha_prev = math.nan
-        self._alphadot = 0.0
         # Thrust along body x split on the nozzles: moment = T * (0, mean z, -mean y) (lbf ft).
         arm = m.nozzles_from_cg_ft.mean(axis=0)
         self._thrust_arm = np.array([0.0, arm[2], -arm[1]])
@@ -172,20 +143,6 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             self._b_key = (a, m)
         return self._b
 
-    def _alphadot_coefficients(self, s) -> np.ndarray:
-        """Moment coefficients of the model's alpha-dot terms, alpha-dot from the observed
-        alpha by a first-order filtered difference (``alphadot_filter_s``)."""
-        cfg = self.config
-        dt = cfg.cas.dt_s
-        if not cfg.alphadot or s.vt_fps <= 1.0:
-            return np.zeros(3)
-        if math.isfinite(self._alpha_prev):
-            raw = (s.alpha - self._alpha_prev) / dt
-            self._alphadot += (raw - self._alphadot) * dt / (cfg.alphadot_filter_s + dt)
-        self._alpha_prev = s.alpha
-        hat = self._alphadot * self.model.chord_ft / (2.0 * s.vt_fps)
-        return self.alphadot.coefficients(math.degrees(s.alpha), hat)
-
     def _thrust_at(self, mach: float, altitude_ft: float) -> float:
         """Thrust (lbf) at the CAS's throttle, refreshed when Mach or altitude have moved by
         more than 0.002 or 20 ft (it varies slowly; the table lookup is the costly part)."""
@@ -197,8 +154,6 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
 
     def reset(self) -> None:
         self._b_key = (math.nan, math.nan)
-        self._alpha_prev = math.nan
-        self._alphadot = 0.0
         self._thrust_key = (math.nan, math.nan)
         self.cas.reset()
         if self.nn2 is not None:
@@ -230,14 +185,13 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             [w[1] * jw[2] - w[2] * jw[1], w[2] * jw[0] - w[0] * jw[2], w[0] * jw[1] - w[1] * jw[0]]
         )
         qs_ref = s.qbar_psf * self._ref
-        c_adot = self._alphadot_coefficients(s)
 
         def required(pseudo: np.ndarray) -> np.ndarray:
             """Moment coefficients the surfaces must add about the CG for Euler-angle
             accelerations ``pseudo`` (Euler's equations, as
-            ``F18Model.required_moment_coefficients``, less the alpha-dot terms)."""
+            ``F18Model.required_moment_coefficients``)."""
             wdot = body_accel_from_euler_accel(pseudo, w, x[0], x[1], tdot_omega)
-            return (self._j @ wdot + gyro - thrust_moment) / qs_ref - c_adot
+            return (self._j @ wdot + gyro - thrust_moment) / qs_ref
 
         c_req = required(u)
         exact = None

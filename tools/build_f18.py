@@ -168,7 +168,7 @@ def build_aero(aero: dict) -> str:
     def t(name):
         return table1(AL, a, c[name], ind)
 
-    def ctrl(prefix: str, axis_ref: list[str], key: str, surf: str, k: str, what: str, fn: str):
+    def ctrl(axis_ref: list[str], key: str, surf: str, k: str, what: str, fn: str):
         return function(
             f"aero/coefficient/{fn}",
             f"{what} (HARV {key}, per deg) x Mach effectiveness factor",
@@ -216,8 +216,8 @@ def build_aero(aero: dict) -> str:
             None,
             table2(AL, MA, alpha_grid, MACH_LIFT, dcd_k, ind),
         ),
-        ctrl("", qS, "cd_del", del_, ks, "Drag due to left stabilator", "CDdhl"),
-        ctrl("", qS, "cd_der", der, ks, "Drag due to right stabilator", "CDdhr"),
+        ctrl(qS, "cd_del", del_, ks, "Drag due to left stabilator", "CDdhl"),
+        ctrl(qS, "cd_der", der, ks, "Drag due to right stabilator", "CDdhr"),
         function(
             "aero/coefficient/CDq",
             "Drag due to pitch rate (HARV cd_q per deg of q c/2V)",
@@ -234,10 +234,10 @@ def build_aero(aero: dict) -> str:
             None,
             t("cy_b"),
         ),
-        ctrl("", qS, "cy_del", del_, ks, "Side force due to left stabilator", "CYdhl"),
-        ctrl("", qS, "cy_der", der, ks, "Side force due to right stabilator", "CYdhr"),
-        ctrl("", qS, "cy_da", da, kf, "Side force due to aileron", "CYda"),
-        ctrl("", qS, "cy_dr", dr, kf, "Side force due to rudder", "CYdr"),
+        ctrl(qS, "cy_del", del_, ks, "Side force due to left stabilator", "CYdhl"),
+        ctrl(qS, "cy_der", der, ks, "Side force due to right stabilator", "CYdhr"),
+        ctrl(qS, "cy_da", da, kf, "Side force due to aileron", "CYda"),
+        ctrl(qS, "cy_dr", dr, kf, "Side force due to rudder", "CYdr"),
         function(
             "aero/coefficient/CYp",
             "Side force due to roll rate (HARV cy_p per deg of p b/2V)",
@@ -261,8 +261,8 @@ def build_aero(aero: dict) -> str:
             None,
             table2(AL, MA, alpha_grid, MACH_LIFT, cl_basic, ind),
         ),
-        ctrl("", qS, "clift_del", del_, ks, "Lift due to left stabilator", "CLdhl"),
-        ctrl("", qS, "clift_der", der, ks, "Lift due to right stabilator", "CLdhr"),
+        ctrl(qS, "clift_del", del_, ks, "Lift due to left stabilator", "CLdhl"),
+        ctrl(qS, "clift_der", der, ks, "Lift due to right stabilator", "CLdhr"),
         function(
             "aero/coefficient/CLq",
             "Lift due to pitch rate (HARV clift_q per deg of q c/2V)",
@@ -286,10 +286,10 @@ def build_aero(aero: dict) -> str:
             None,
             t("croll_b"),
         ),
-        ctrl("", qSb, "croll_del", del_, ks, "Roll due to left stabilator", "Cldhl"),
-        ctrl("", qSb, "croll_der", der, ks, "Roll due to right stabilator", "Cldhr"),
-        ctrl("", qSb, "croll_da", da, kf, "Roll due to aileron", "Clda"),
-        ctrl("", qSb, "croll_dr", dr, kf, "Roll due to rudder", "Cldr"),
+        ctrl(qSb, "croll_del", del_, ks, "Roll due to left stabilator", "Cldhl"),
+        ctrl(qSb, "croll_der", der, ks, "Roll due to right stabilator", "Cldhr"),
+        ctrl(qSb, "croll_da", da, kf, "Roll due to aileron", "Clda"),
+        ctrl(qSb, "croll_dr", dr, kf, "Roll due to rudder", "Cldr"),
         function(
             "aero/coefficient/Clp",
             "Roll damping (HARV croll_p per deg of p b/2V)",
@@ -321,8 +321,8 @@ def build_aero(aero: dict) -> str:
             None,
             table2(AL, MA, alpha_grid, MACH_AC, dcm_ac, ind),
         ),
-        ctrl("", qSc, "cm_del", del_, ks, "Pitch due to left stabilator", "Cmdhl"),
-        ctrl("", qSc, "cm_der", der, ks, "Pitch due to right stabilator", "Cmdhr"),
+        ctrl(qSc, "cm_del", del_, ks, "Pitch due to left stabilator", "Cmdhl"),
+        ctrl(qSc, "cm_der", der, ks, "Pitch due to right stabilator", "Cmdhr"),
         function(
             "aero/coefficient/Cmq",
             "Pitch damping (HARV cm_q per deg of q c/2V)",
@@ -346,10 +346,10 @@ def build_aero(aero: dict) -> str:
             None,
             t("cn_b"),
         ),
-        ctrl("", qSb, "cn_del", del_, ks, "Yaw due to left stabilator", "Cndhl"),
-        ctrl("", qSb, "cn_der", der, ks, "Yaw due to right stabilator", "Cndhr"),
-        ctrl("", qSb, "cn_da", da, kf, "Yaw due to aileron", "Cnda"),
-        ctrl("", qSb, "cn_dr", dr, kf, "Yaw due to rudder", "Cndr"),
+        ctrl(qSb, "cn_del", del_, ks, "Yaw due to left stabilator", "Cndhl"),
+        ctrl(qSb, "cn_der", der, ks, "Yaw due to right stabilator", "Cndhr"),
+        ctrl(qSb, "cn_da", da, kf, "Yaw due to aileron", "Cnda"),
+        ctrl(qSb, "cn_dr", dr, kf, "Yaw due to rudder", "Cndr"),
         function(
             "aero/coefficient/Cnp",
             "Yaw due to roll rate (HARV cn_p per deg of p b/2V)",
