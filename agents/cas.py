@@ -34,6 +34,7 @@ coefficients the surfaces must produce; an inverse (NN1 or exact) turns those in
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,11 +48,43 @@ G_FPS2 = 32.174049
 D2R = math.pi / 180.0
 
 
+def _rate_rows(sp: float, cp: float, tt: float, ct: float) -> tuple[float, ...]:
+    """:func:`euler_rate_matrix` row by row (9 floats) from sin/cos of phi, tan/cos of theta."""
+    return (1.0, sp * tt, cp * tt, 0.0, cp, -sp, 0.0, sp / ct, cp / ct)
+
+
+def euler_rate_dot_values(
+    sp: float, cp: float, st: float, ct: float, tt: float, phi_dot: float, theta_dot: float
+) -> tuple[float, ...]:
+    """:func:`euler_rate_matrix_dot` row by row (9 floats, 1/s) from sin/cos of phi, sin/cos/tan
+    of theta and the Euler rates (rad/s): the per-step path."""
+    sec2 = 1.0 / (ct * ct)
+    return (
+        0.0,
+        cp * tt * phi_dot + sp * sec2 * theta_dot,
+        -sp * tt * phi_dot + cp * sec2 * theta_dot,
+        0.0,
+        -sp * phi_dot,
+        -cp * phi_dot,
+        0.0,
+        (cp * phi_dot + sp * st * theta_dot / ct) / ct,
+        (-sp * phi_dot + cp * st * theta_dot / ct) / ct,
+    )
+
+
+def body_accel_values(
+    a0: float, a1: float, a2: float, sp: float, cp: float, st: float, ct: float
+) -> tuple[float, float, float]:
+    """``T^-1 a`` in closed form (rad/s^2) for ``a = x'' - T' w`` and sin/cos of phi and
+    theta: :func:`body_accel_from_euler_accel` in floats (the per-step path)."""
+    return a0 - st * a2, cp * a1 + sp * ct * a2, -sp * a1 + cp * ct * a2
+
+
 def euler_rate_matrix(phi_rad: float, theta_rad: float) -> np.ndarray:
     """``T`` with ``(phi', theta', psi') = T (p, q, r)`` (rad, 3x3)."""
     sp, cp = math.sin(phi_rad), math.cos(phi_rad)
     tt, ct = math.tan(theta_rad), math.cos(theta_rad)
-    return np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]], dtype=float)
+    return np.array(_rate_rows(sp, cp, tt, ct), dtype=float).reshape(3, 3)
 
 
 def euler_rate_matrix_dot(
@@ -60,24 +93,8 @@ def euler_rate_matrix_dot(
     """Time derivative of :func:`euler_rate_matrix` (1/s)."""
     sp, cp = math.sin(phi_rad), math.cos(phi_rad)
     tt, ct = math.tan(theta_rad), math.cos(theta_rad)
-    sec2 = 1.0 / (ct * ct)
-    st = math.sin(theta_rad)
-    return np.array(
-        [
-            [
-                0.0,
-                cp * tt * phi_dot + sp * sec2 * theta_dot,
-                -sp * tt * phi_dot + cp * sec2 * theta_dot,
-            ],
-            [0.0, -sp * phi_dot, -cp * phi_dot],
-            [
-                0.0,
-                (cp * phi_dot + sp * st * theta_dot / ct) / ct,
-                (-sp * phi_dot + cp * st * theta_dot / ct) / ct,
-            ],
-        ],
-        dtype=float,
-    )
+    rows = euler_rate_dot_values(sp, cp, math.sin(theta_rad), ct, tt, phi_dot, theta_dot)
+    return np.array(rows, dtype=float).reshape(3, 3)
 
 
 def body_accel_from_euler_accel(
@@ -96,7 +113,7 @@ def body_accel_from_euler_accel(
     a = xddot - tdot_omega
     sp, cp = math.sin(phi_rad), math.cos(phi_rad)
     st, ct = math.sin(theta_rad), math.cos(theta_rad)
-    return np.array([a[0] - st * a[2], cp * a[1] + sp * ct * a[2], -sp * a[1] + cp * ct * a[2]])
+    return np.array(body_accel_values(a[0], a[1], a[2], sp, cp, st, ct))
 
 
 def cascade_settling_time(tau1: float, tau2: float, band: float = 0.01) -> float:
@@ -238,33 +255,77 @@ class LiftSlopeTable:
         cla = interp2_scalar(math.degrees(alpha_rad), mach, self._rows, self._cols, self._data)
         return max(qbar_psf * self.s_over_w * max(cla, 0.5), 0.5)
 
+    def nz_limit_and_z_alpha(
+        self, alpha_limit_deg: float, alpha_rad: float, mach: float, qbar_psf: float
+    ) -> tuple[float, float]:
+        """``(nz_at_alpha(alpha_limit_deg, ...), z_alpha(alpha_rad, ...))`` in one lookup: the
+        arithmetic of :func:`interp2_scalar`, with the Mach interval found once (per step)."""
+        rp, cp = self._rows, self._cols
+        c = min(max(mach, cp[0]), cp[-1])
+        j = min(max(bisect_right(cp, c) - 1, 0), len(cp) - 2)
+        fc = (c - cp[j]) / (cp[j + 1] - cp[j])
+        r = min(max(alpha_limit_deg, rp[0]), rp[-1])
+        i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
+        fr = (r - rp[i]) / (rp[i + 1] - rp[i])
+        d0, d1 = self._cl[i], self._cl[i + 1]
+        a = d0[j] + fc * (d0[j + 1] - d0[j])
+        cl = a + fr * (d1[j] + fc * (d1[j + 1] - d1[j]) - a)
+        r = min(max(math.degrees(alpha_rad), rp[0]), rp[-1])
+        i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
+        fr = (r - rp[i]) / (rp[i + 1] - rp[i])
+        d0, d1 = self._data[i], self._data[i + 1]
+        a = d0[j] + fc * (d0[j + 1] - d0[j])
+        cla = a + fr * (d1[j] + fc * (d1[j + 1] - d1[j]) - a)
+        qs = qbar_psf * self.s_over_w
+        return qs * cl, max(qs * max(cla, 0.5), 0.5)
+
 
 class CommandAugmentation:
-    """State of the outer loop and the attitude commands (x_c, x_c', x_c'') of one episode."""
+    """State of the outer loop and the attitude commands (x_c, x_c', x_c'') of one episode.
+
+    The state is held in plain floats: the per-step path (:meth:`advance`, :meth:`hedge_values`)
+    avoids numpy's per-call cost on 3-vectors; :meth:`update` and :meth:`hedge` are the same
+    steps on arrays. The 3x3 products stay numpy's (BLAS, with fused multiply-adds), so every
+    value is bit for bit the one of the array functions of this module. After each step ``t``
+    holds ``T`` (:func:`euler_rate_matrix`) and ``trig`` ``(sin phi, cos phi, sin theta,
+    cos theta, tan theta)``."""
 
     def __init__(self, config: CASConfig, model: F18Model):
         self.config = config
         self.tau_nz = reference_time_constant(config.nz_settling_s, config.nz_lag_s)
         self._tau_rates = np.array(config.rate_prefilter_s, dtype=float)
+        dt = config.dt_s
+        self._rate_den = tuple((self._tau_rates + dt).tolist())
+        self._nz_den = config.nz_lag_s + dt
+        self._xddot_den = config.xddot_filter_s + dt
+        w = config.hedge_recovery_rad_s
+        self._hedge_k1, self._hedge_k0 = -2.0 * w, w * w
         self.lift = LiftSlopeTable(model)
         self.reset()
 
     def reset(self) -> None:
+        zero = (0.0, 0.0, 0.0)
         self.started = False
-        self.x_c = np.zeros(3)
-        self.xdot_c = np.zeros(3)
-        self.xddot_c = np.zeros(3)
+        self._x_c = self._xdot_c = self._xddot_c = zero
         self.nz_m = 1.0
         self.nz_d = 1.0
         self.nz_int = 0.0
-        self.omega_cf = np.zeros(3)
+        self._omega_cf = self._omega_c = zero
         self.psi_prev = 0.0
         self.psi_turns = 0.0
-        self.omega_c = np.zeros(3)
-        self.h = np.zeros(3)
-        self.h_dot = np.zeros(3)
-        self.nu_h = np.zeros(3)
-        self._h_ddot = np.zeros(3)
+        self._h = self._h_dot = self._nu_h = self._h_ddot = zero
+        self.t: np.ndarray | None = None
+        self.trig: tuple[float, float, float, float, float] | None = None
+
+    # The state as arrays (rad, rad/s, rad/s^2), for inspection.
+    x_c = property(lambda self: np.array(self._x_c), doc="Attitude command x_c (rad).")
+    xdot_c = property(lambda self: np.array(self._xdot_c), doc="x_c' (rad/s).")
+    xddot_c = property(lambda self: np.array(self._xddot_c), doc="x_c'' filtered (rad/s^2).")
+    omega_c = property(lambda self: np.array(self._omega_c), doc="Body-rate command (rad/s).")
+    omega_cf = property(lambda self: np.array(self._omega_cf), doc="Prefiltered w_c (rad/s).")
+    h = property(lambda self: np.array(self._h), doc="Hedge offset of x_c (rad).")
+    h_dot = property(lambda self: np.array(self._h_dot), doc="Its rate (rad/s).")
+    nu_h = property(lambda self: np.array(self._nu_h), doc="Last hedge input (rad/s^2).")
 
     def hedge(self, nu_h: np.ndarray) -> None:
         """Pseudo-control hedging (Johnson & Calise): slow the attitude reference by the
@@ -272,17 +333,24 @@ class CommandAugmentation:
         so neither the PD loops nor NN2 chase what the actuators cannot do. The offset of the
         hedged reference from the CAS command obeys ``h'' = -k1 h' - k0 h - nu_h`` and returns
         to zero (double pole at ``hedge_recovery_rad_s``) once the actuators catch up."""
-        w = self.config.hedge_recovery_rad_s
-        dt = self.config.dt_s
-        self.nu_h = np.asarray(nu_h, dtype=float)
-        h_ddot = -2.0 * w * self.h_dot - w * w * self.h - self.nu_h
-        self.h_dot = self.h_dot + h_ddot * dt
-        self.h = self.h + self.h_dot * dt
-        self._h_ddot = h_ddot
+        self.hedge_values(*np.broadcast_to(np.asarray(nu_h, dtype=float), (3,)).tolist())
 
-    def attitude(self, s: Signals) -> np.ndarray:
-        """Euler angles (rad) with psi unwrapped along the episode."""
-        psi = s.euler[2]
+    def hedge_values(self, n0: float, n1: float, n2: float) -> None:
+        """:meth:`hedge` with the three channels of ``nu_h`` (rad/s^2) as floats."""
+        dt = self.config.dt_s
+        k1, k0 = self._hedge_k1, self._hedge_k0
+        (h0, h1, h2), (d0, d1, d2) = self._h, self._h_dot
+        a0 = k1 * d0 - k0 * h0 - n0
+        a1 = k1 * d1 - k0 * h1 - n1
+        a2 = k1 * d2 - k0 * h2 - n2
+        d0, d1, d2 = d0 + a0 * dt, d1 + a1 * dt, d2 + a2 * dt
+        self._h = (h0 + d0 * dt, h1 + d1 * dt, h2 + d2 * dt)
+        self._h_dot = (d0, d1, d2)
+        self._h_ddot = (a0, a1, a2)
+        self._nu_h = (n0, n1, n2)
+
+    def _unwrap(self, psi: float) -> float:
+        """psi (rad) unwrapped along the episode."""
         if self.started:
             d = psi - self.psi_prev
             if d > math.pi:
@@ -290,55 +358,86 @@ class CommandAugmentation:
             elif d < -math.pi:
                 self.psi_turns += 2.0 * math.pi
         self.psi_prev = psi
-        return np.array([s.euler[0], s.euler[1], psi + self.psi_turns])
+        return psi + self.psi_turns
+
+    def attitude(self, s: Signals) -> np.ndarray:
+        """Euler angles (rad) with psi unwrapped along the episode."""
+        return np.array([s.euler[0], s.euler[1], self._unwrap(s.euler[2])])
 
     def update(self, s: Signals) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Advance one step; return (x, x_c, x_c', x_c'') in rad, rad/s, rad/s^2."""
+        p, q, r = s.omega.tolist()
+        phi, theta, psi = s.euler.tolist()
+        out = self.advance(
+            s.p_cmd, s.nz_cmd, p, q, r, s.alpha, s.beta, phi, theta, psi, s.nz, s.mach,
+            s.qbar_psf, s.vt_fps,
+        )  # fmt: skip
+        return tuple(np.array(v) for v in out)  # type: ignore[return-value]
+
+    def advance(
+        self, p_cmd: float, nz_cmd: float, p: float, q: float, r: float, alpha: float,
+        beta: float, phi: float, theta: float, psi: float, nz: float, mach: float,
+        qbar_psf: float, vt_fps: float,
+    ) -> tuple[tuple[float, float, float], ...]:  # fmt: skip
+        """:meth:`update` in plain floats (the per-step path): the signals of
+        :class:`Signals` one by one (rad, rad/s, g, psf, ft/s); returns (x, x_c, x_c', x_c'')
+        as 3-tuples and leaves ``T`` in ``self.t`` and its trigonometry in ``self.trig``."""
         cfg = self.config
         dt = cfg.dt_s
-        x = self.attitude(s)
-        phi, theta = x[0], x[1]
-        t = euler_rate_matrix(phi, theta)
-        self.t = t
+        x = (phi, theta, self._unwrap(psi))
+        sp, cp = math.sin(phi), math.cos(phi)
+        tt, ct = math.tan(theta), math.cos(theta)
+        self.trig = (sp, cp, math.sin(theta), ct, tt)
+        t = self.t = np.array(_rate_rows(sp, cp, tt, ct)).reshape(3, 3)
         if not self.started:
             self.started = True
-            self.x_c = x.copy()
-            self.xdot_c = t @ s.omega
-            self.nz_m = s.nz
-            self.nz_d = s.nz
-            self.omega_cf = s.omega.copy()
-        v = max(s.vt_fps, 50.0)
+            self._x_c = x
+            self._xdot_c = tuple(t.dot(np.array((p, q, r))).tolist())
+            self.nz_m = nz
+            self.nz_d = nz
+            self._omega_cf = (p, q, r)
+        v = max(vt_fps, 50.0)
         # Outer loop: AOA limiter, nz reference model and PI, coordination, rate prefilter.
-        nz_cmd = min(s.nz_cmd, self.lift.nz_at_alpha(cfg.alpha_limit_deg, s.mach, s.qbar_psf))
+        nz_max, z_alpha = self.lift.nz_limit_and_z_alpha(cfg.alpha_limit_deg, alpha, mach, qbar_psf)
+        nz_cmd = min(nz_cmd, nz_max)
         nz_dot_m = (nz_cmd - self.nz_m) / self.tau_nz
         self.nz_m += nz_dot_m * dt
-        z_alpha = self.lift.z_alpha(s.alpha, s.mach, s.qbar_psf)
-        self.nz_d += (self.nz_m - self.nz_d) * dt / (cfg.nz_lag_s + dt)
+        self.nz_d += (self.nz_m - self.nz_d) * dt / self._nz_den
         w = cfg.nz_pi_bandwidth_rad_s
-        e_nz = self.nz_d - s.nz
+        e_nz = self.nz_d - nz
         self.nz_int += e_nz * dt
-        cth = math.cos(theta)
         q_c = (
-            (G_FPS2 / v) * (self.nz_m - cth * math.cos(phi))
+            (G_FPS2 / v) * (self.nz_m - ct * cp)
             + nz_dot_m / z_alpha
             + (2.0 * w * e_nz + w * w * self.nz_int) / z_alpha
         )
-        ca = max(math.cos(s.alpha), 0.2)
-        r_c = (
-            s.omega[0] * math.tan(s.alpha)
-            + G_FPS2 * cth * math.sin(phi) / (v * ca)
-            + cfg.beta_gain * s.beta
-        )
-        self.omega_c = np.array([s.p_cmd, q_c, r_c])
-        self.omega_cf += (self.omega_c - self.omega_cf) * dt / (self._tau_rates + dt)
-        xdot_c = t @ self.omega_cf
-        xddot_raw = (xdot_c - self.xdot_c) / dt
-        self.xddot_c += (xddot_raw - self.xddot_c) * dt / (cfg.xddot_filter_s + dt)
-        self.xdot_c = xdot_c
-        self.x_c = self.x_c + xdot_c * dt
-        if not self.h.any() and not self.h_dot.any():
-            return x, self.x_c, self.xdot_c, self.xddot_c
+        ca = max(math.cos(alpha), 0.2)
+        r_c = p * math.tan(alpha) + G_FPS2 * ct * sp / (v * ca) + cfg.beta_gain * beta
+        self._omega_c = (p_cmd, q_c, r_c)
+        (f0, f1, f2), (k0, k1, k2) = self._omega_cf, self._rate_den
+        f0 += (p_cmd - f0) * dt / k0
+        f1 += (q_c - f1) * dt / k1
+        f2 += (r_c - f2) * dt / k2
+        self._omega_cf = (f0, f1, f2)
+        xd0, xd1, xd2 = t.dot(np.array((f0, f1, f2))).tolist()
+        (p0, p1, p2), (a0, a1, a2) = self._xdot_c, self._xddot_c
+        k = self._xddot_den
+        a0 += ((xd0 - p0) / dt - a0) * dt / k
+        a1 += ((xd1 - p1) / dt - a1) * dt / k
+        a2 += ((xd2 - p2) / dt - a2) * dt / k
+        xdot_c = self._xdot_c = (xd0, xd1, xd2)
+        xddot_c = self._xddot_c = (a0, a1, a2)
+        c0, c1, c2 = self._x_c
+        x_c = self._x_c = (c0 + xd0 * dt, c1 + xd1 * dt, c2 + xd2 * dt)
+        h, hd = self._h, self._h_dot
+        if not (any(h) or any(hd)):
+            return x, x_c, xdot_c, xddot_c
         # The hedge enters through its states only: feeding h'' (which holds this step's
         # shortfall) straight into the acceleration command closes an algebraic loop of gain
         # about -1 per step that oscillates between the surface limits and diverges.
-        return x, self.x_c + self.h, self.xdot_c + self.h_dot, self.xddot_c
+        return (
+            x,
+            (x_c[0] + h[0], x_c[1] + h[1], x_c[2] + h[2]),
+            (xd0 + hd[0], xd1 + hd[1], xd2 + hd[2]),
+            xddot_c,
+        )

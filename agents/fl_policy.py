@@ -23,12 +23,11 @@ from typing import Any, Literal
 import numpy as np
 
 from agents.cas import (
+    D2R,
     CASConfig,
     CommandAugmentation,
-    body_accel_from_euler_accel,
-    euler_rate_matrix_dot,
-    signals_from_observation,
-    wrap_pi,
+    body_accel_values,
+    euler_rate_dot_values,
 )
 from agents.ndi import control_linearization, exact_deflections
 from agents.nn1 import NN1
@@ -36,6 +35,7 @@ from agents.nn2 import NN2, NN2Config
 from agents.policy import StatefulPolicy
 from nnfc_gym.env import ACTION_SURFACES, OBS_FIELDS
 from nnfc_gym.plant import SURFACE_LIMITS_DEG, SURFACE_RATE_LIMITS_DEG_S, F18Model, flight_condition
+from nnfc_gym.plant.atmosphere import sound_speed_fps
 
 _IDX = {name: i for i, name in enumerate(OBS_FIELDS)}
 _TRAVEL = np.array([SURFACE_LIMITS_DEG[s] for s in ACTION_SURFACES])
@@ -45,6 +45,17 @@ STAB_LAG_RAD_S = 30.0
 RUDDER_LAG_RAD_S = 40.0
 """Bandwidths of the plant's actuators (``systems/f18-fcs.xml``), for hedging."""
 _ACT_IDX = [_IDX["left_stab_deg"], _IDX["right_stab_deg"], _IDX["rudder_deg"]]
+# The per-step path: observation indices and the travel as floats.
+_OBS_SHAPE = (len(OBS_FIELDS),)
+_PCMD, _NZCMD, _NZ = _IDX["p_cmd_deg_s"], _IDX["nz_cmd_g"], _IDX["nz_g"]
+_P, _Q, _R = _IDX["p_deg_s"], _IDX["q_deg_s"], _IDX["r_deg_s"]
+_ALPHA, _BETA = _IDX["alpha_deg"], _IDX["beta_deg"]
+_PHI, _THETA = _IDX["phi_deg"], _IDX["theta_deg"]
+_SINPSI, _COSPSI = _IDX["sin_psi"], _IDX["cos_psi"]
+_MACH, _ALT, _QBAR = _IDX["mach"], _IDX["altitude_ft"], _IDX["qbar_psf"]
+_LS, _RS, _RUD = _ACT_IDX
+_TRAVEL_T = tuple(tuple(row) for row in _TRAVEL.tolist())
+_CENTER_T, _HALF_T = tuple(_CENTER.tolist()), tuple(_HALF.tolist())
 
 
 class ControlDerivativeTable:
@@ -124,19 +135,21 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         lags = np.array([STAB_LAG_RAD_S, STAB_LAG_RAD_S, RUDDER_LAG_RAD_S])
         self._lag_dt = 1.0 - np.exp(-lags * dt)
         self._rate_dt = np.array([SURFACE_RATE_LIMITS_DEG_S[a] for a in ACTION_SURFACES]) * dt
+        self._lag_rate = (tuple(self._lag_dt.tolist()), tuple(self._rate_dt.tolist()))
+        self._gains = (tuple(self.kp.tolist()), tuple(self.kd.tolist()))
         self.controls = ControlDerivativeTable(m)
         # Thrust along body x split on the nozzles: moment = T * (0, mean z, -mean y) (lbf ft).
         arm = m.nozzles_from_cg_ft.mean(axis=0)
-        self._thrust_arm = np.array([0.0, arm[2], -arm[1]])
-        self._ref = np.array([m.span_ft, m.chord_ft, m.span_ft]) * m.wing_area_ft2
+        self._thrust_arm = tuple(np.array([0.0, arm[2], -arm[1]]).tolist())
+        self._ref = tuple((np.array([m.span_ft, m.chord_ft, m.span_ft]) * m.wing_area_ft2).tolist())
         self._thrust_key = (math.nan, math.nan)
         self._thrust = 0.0
         self.reset()
 
-    def _control_derivatives(self, s) -> np.ndarray:
+    def _control_derivatives(self, alpha_rad: float, mach: float) -> np.ndarray:
         """Control derivatives for the hedge, refreshed when alpha or Mach have moved by more
         than 0.2 deg or 0.005 (they vary slowly; the lookup is a noticeable per-step cost)."""
-        a, m = math.degrees(s.alpha), s.mach
+        a, m = math.degrees(alpha_rad), mach
         ka, km = self._b_key
         if not (abs(a - ka) <= 0.2 and abs(m - km) <= 0.005):
             self._b = self.controls.b(a, m)
@@ -161,74 +174,136 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self._last = None
         self._diagnostics = None
 
-    def _step(self, obs: np.ndarray) -> np.ndarray:
-        cfg = self.config
-        m = self.model
-        s = signals_from_observation(obs, _IDX)
-        x, x_c, xdot_c, xddot_c = self.cas.update(s)
-        t_euler = self.cas.t
-        xdot = t_euler @ s.omega
-        tdot_omega = euler_rate_matrix_dot(x[0], x[1], xdot[0], xdot[1]) @ s.omega
-        e = np.asarray(wrap_pi(x_c - x))
-        e_dot = xdot_c - xdot
-        v = xddot_c + self.kp * e + self.kd * e_dot
-        if self.nn2 is not None:
-            u_ad, beta, nn2_info = self.nn2.output(s.mach, s.alpha, s.altitude_ft, v)
-        else:
-            u_ad, beta, nn2_info = np.zeros(3), None, None
-        u = v - u_ad
-        p, q, r = s.omega
-        thrust_moment = self._thrust_arm * self._thrust_at(s.mach, s.altitude_ft)
-        w = s.omega
-        jw = self._j @ w
-        gyro = np.array(
-            [w[1] * jw[2] - w[2] * jw[1], w[2] * jw[0] - w[0] * jw[2], w[0] * jw[1] - w[1] * jw[0]]
-        )
-        qs_ref = s.qbar_psf * self._ref
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, Any]:
+        """Action in [-1, 1]^3 for one observation (SB3 signature; see
+        :meth:`StatefulPolicy.predict`). The common case (one finite float observation, no
+        ``episode_start``) skips the array checks; everything else takes the general path."""
+        if (
+            episode_start is None
+            and type(observation) is np.ndarray
+            and observation.shape == _OBS_SHAPE
+            and observation.dtype.kind == "f"
+        ):
+            o = observation.tolist()
+            if math.isfinite(sum(o)):  # NaN and inf propagate; finite floats cannot overflow
+                return self._step_values(o), state
+        return super().predict(observation, state, episode_start, deterministic)
 
-        def required(pseudo: np.ndarray) -> np.ndarray:
+    def _step(self, obs: np.ndarray) -> np.ndarray:
+        return self._step_values(obs.tolist())
+
+    def _step_values(self, o: list[float]) -> np.ndarray:
+        """One control step (Fig. 4) on the observation as floats; returns the action.
+
+        Plain floats throughout, except the 3x3 matrix-vector products, which stay numpy's so
+        that every value equals the one the array functions of :mod:`agents.cas` give."""
+        cfg = self.config
+        arr = np.array
+        p, q, r = o[_P] * D2R, o[_Q] * D2R, o[_R] * D2R
+        alpha, beta = o[_ALPHA] * D2R, o[_BETA] * D2R
+        phi, theta = o[_PHI] * D2R, o[_THETA] * D2R
+        mach, alt, qbar = o[_MACH], o[_ALT], o[_QBAR]
+        vt = mach * sound_speed_fps(alt)
+        cas = self.cas
+        x, x_c, xdot_c, xddot_c = cas.advance(
+            o[_PCMD] * D2R, o[_NZCMD], p, q, r, alpha, beta, phi, theta,
+            math.atan2(o[_SINPSI], o[_COSPSI]), o[_NZ], mach, qbar, vt,
+        )  # fmt: skip
+        t_euler = cas.t
+        sp, cp, st, ct, tt = cas.trig
+        w = arr((p, q, r))
+        xd0, xd1, xd2 = t_euler.dot(w).tolist()
+        tdot = arr(euler_rate_dot_values(sp, cp, st, ct, tt, xd0, xd1)).reshape(3, 3)
+        tw0, tw1, tw2 = tdot.dot(w).tolist()
+        # PD law (Eqs. 7-8) on e = x_c - x, wrapped to [-pi, pi) as wrap_pi
+        two_pi = 2.0 * math.pi
+        e = (
+            (x_c[0] - x[0] + math.pi) % two_pi - math.pi,
+            (x_c[1] - x[1] + math.pi) % two_pi - math.pi,
+            (x_c[2] - x[2] + math.pi) % two_pi - math.pi,
+        )
+        e_dot = (xdot_c[0] - xd0, xdot_c[1] - xd1, xdot_c[2] - xd2)
+        (kp0, kp1, kp2), (kd0, kd1, kd2) = self._gains
+        v = (
+            xddot_c[0] + kp0 * e[0] + kd0 * e_dot[0],
+            xddot_c[1] + kp1 * e[1] + kd1 * e_dot[1],
+            xddot_c[2] + kp2 * e[2] + kd2 * e_dot[2],
+        )
+        nn2 = self.nn2
+        if nn2 is not None:
+            u_ad, converged = nn2.output_values(mach, alpha, alt, *v)
+        else:
+            u_ad, converged = (0.0, 0.0, 0.0), None
+        u = (v[0] - u_ad[0], v[1] - u_ad[1], v[2] - u_ad[2])
+        thrust = self._thrust_at(mach, alt)
+        a0, a1, a2 = self._thrust_arm
+        tm = (a0 * thrust, a1 * thrust, a2 * thrust)
+        j = self._j
+        jw0, jw1, jw2 = j.dot(w).tolist()
+        gyro = (q * jw2 - r * jw1, r * jw0 - p * jw2, p * jw1 - q * jw0)
+        f0, f1, f2 = self._ref
+        qs_ref = (qbar * f0, qbar * f1, qbar * f2)
+
+        def required(pseudo: tuple[float, float, float]) -> tuple[float, float, float]:
             """Moment coefficients the surfaces must add about the CG for Euler-angle
             accelerations ``pseudo`` (Euler's equations, as
             ``F18Model.required_moment_coefficients``)."""
-            wdot = body_accel_from_euler_accel(pseudo, w, x[0], x[1], tdot_omega)
-            return (self._j @ wdot + gyro - thrust_moment) / qs_ref
+            wdot = body_accel_values(
+                pseudo[0] - tw0, pseudo[1] - tw1, pseudo[2] - tw2, sp, cp, st, ct
+            )
+            m0, m1, m2 = j.dot(arr(wdot)).tolist()
+            return (
+                (m0 + gyro[0] - tm[0]) / qs_ref[0],
+                (m1 + gyro[1] - tm[1]) / qs_ref[1],
+                (m2 + gyro[2] - tm[2]) / qs_ref[2],
+            )
 
         c_req = required(u)
         exact = None
         lin = None
         if cfg.inverse == "exact" or cfg.exact_alongside:
             lin = control_linearization(
-                m, alpha_deg=math.degrees(s.alpha), beta_deg=math.degrees(s.beta), mach=s.mach,
-                p_rad_s=p, q_rad_s=q, r_rad_s=r, qbar_psf=s.qbar_psf, vt_fps=s.vt_fps,
+                self.model, alpha_deg=math.degrees(alpha), beta_deg=math.degrees(beta),
+                mach=mach, p_rad_s=p, q_rad_s=q, r_rad_s=r, qbar_psf=qbar, vt_fps=vt,
             )  # fmt: skip
-            exact = exact_deflections(*lin, required(v) if self.nn2 is not None else c_req)
+            exact = exact_deflections(*lin, arr(required(v) if nn2 is not None else c_req))
         nn1_d = None
         if cfg.inverse == "nn1":
-            nn1_d = self.nn1.deflections_one(
-                math.degrees(s.alpha), s.mach, s.altitude_ft, p, q, r, c_req
-            )
-            d = nn1_d
+            d = nn1_d = self.nn1.deflections_values(math.degrees(alpha), mach, alt, p, q, r, *c_req)
         else:
-            d = exact_deflections(*lin, c_req)
-        if not np.all(np.isfinite(d)):
+            d = tuple(exact_deflections(*lin, arr(c_req)).tolist())
+        if not (math.isfinite(d[0]) and math.isfinite(d[1]) and math.isfinite(d[2])):
             raise FloatingPointError(
-                f"{self.name}: non-finite deflections {d} (inverse diverged at Mach "
-                f"{s.mach:.3f}, alpha {math.degrees(s.alpha):.1f} deg)"
+                f"{self.name}: non-finite deflections {arr(d)} (inverse diverged at Mach "
+                f"{mach:.3f}, alpha {math.degrees(alpha):.1f} deg)"
             )
+        (lo0, hi0), (lo1, hi1), (lo2, hi2) = _TRAVEL_T
         d_des = d
-        d = np.minimum(np.maximum(d, _TRAVEL[:, 0]), _TRAVEL[:, 1])
+        d = (min(max(d[0], lo0), hi0), min(max(d[1], lo1), hi1), min(max(d[2], lo2), hi2))
         if cfg.hedging:
-            act = obs[_ACT_IDX]
-            step = np.minimum(np.maximum((d - act) * self._lag_dt, -self._rate_dt), self._rate_dt)
-            shortfall = d_des - (act + step)  # deg the surfaces will not reach this step
-            b = lin[1] if lin is not None else self._control_derivatives(s)
-            dm = qs_ref * (b @ shortfall)  # lbf ft
-            self.cas.hedge(t_euler @ (self._j_inv @ dm))
-        if self.nn2 is not None:
-            self.nn2.update(cfg.cas.dt_s, e, e_dot, beta, self.kp, self.kd)
-        self._last = (v, u, u_ad, nn2_info, d, nn1_d, exact, e, self.cas.omega_c, self.cas.nz_m)
+            (g0, g1, g2), (s0, s1, s2) = self._lag_rate
+            act0, act1, act2 = o[_LS], o[_RS], o[_RUD]
+            st0 = min(max((d[0] - act0) * g0, -s0), s0)
+            st1 = min(max((d[1] - act1) * g1, -s1), s1)
+            st2 = min(max((d[2] - act2) * g2, -s2), s2)
+            # deg the surfaces will not reach this step
+            shortfall = (d_des[0] - (act0 + st0), d_des[1] - (act1 + st1), d_des[2] - (act2 + st2))
+            b = lin[1] if lin is not None else self._control_derivatives(alpha, mach)
+            b0, b1, b2 = b.dot(arr(shortfall)).tolist()
+            dm = arr((qs_ref[0] * b0, qs_ref[1] * b1, qs_ref[2] * b2))  # lbf ft
+            cas.hedge_values(*t_euler.dot(self._j_inv.dot(dm)).tolist())
+        if nn2 is not None:
+            nn2.update_values(cfg.cas.dt_s, e, e_dot, self.kp, self.kd)
+        self._last = (v, u, u_ad, converged, d, nn1_d, exact, e, cas._omega_c, cas.nz_m)
         self._diagnostics = None
-        return ((d - _CENTER) / _HALF).astype(np.float32)
+        (c0, c1, c2), (h0, h1, h2) = _CENTER_T, _HALF_T
+        return arr(((d[0] - c0) / h0, (d[1] - c1) / h1, (d[2] - c2) / h2), dtype=np.float32)
 
     @property
     def diagnostics(self) -> dict[str, Any]:
@@ -241,18 +316,18 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             if self._last is None:
                 self._diagnostics = {}
             else:
-                v, u, u_ad, nn2_info, d, nn1_d, exact, e, omega_c, nz_m = self._last
+                v, u, u_ad, converged, d, nn1_d, exact, e, omega_c, nz_m = self._last
                 self._diagnostics = {
-                    "v": v,
-                    "u": u,
+                    "v": np.array(v),
+                    "u": np.array(u),
                     "u_ad": np.array(u_ad, dtype=float),
                     "nn2_weight_norms": None if self.nn2 is None else self.nn2.weight_norms,
-                    "nn2_converged": None if nn2_info is None else nn2_info["converged"],
-                    "deflections_deg": d,
-                    "nn1_deflections_deg": nn1_d,
+                    "nn2_converged": None if converged is None else np.array(converged),
+                    "deflections_deg": np.array(d),
+                    "nn1_deflections_deg": None if nn1_d is None else np.array(nn1_d),
                     "exact_deflections_deg": exact,
-                    "attitude_error_rad": e,
-                    "omega_cmd_rad_s": omega_c,
+                    "attitude_error_rad": np.array(e),
+                    "omega_cmd_rad_s": np.array(omega_c),
                     "nz_ref_g": nz_m,
                 }
         return self._diagnostics

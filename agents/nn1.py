@@ -117,6 +117,15 @@ class NN1:
         self._centres, self._widths = self.config.centres()
         self._inv_h = 1.0 / self.config.altitude_scale_ft
         self._inv_c = 1.0 / np.array(self.config.coeff_scales)
+        # The per-step path: the units are a grid (alpha major, Mach minor), so the scaled
+        # distances are computed on its 7 + 7 axis values and combined in an outer sum.
+        na, nm = len(self.config.alpha_centres_deg), len(self.config.mach_centres)
+        c, w = self._centres.reshape(na, nm, 2), self._widths.reshape(na, nm, 2)
+        self._alpha_cw = tuple(zip(c[:, 0, 0].tolist(), w[:, 0, 0].tolist(), strict=True))
+        self._mach_cw = tuple(zip(c[0, :, 1].tolist(), w[0, :, 1].tolist(), strict=True))
+        self._phi = np.ones(na * nm + 1)  # the units and the constant one
+        self._phi_grid = self._phi[:-1].reshape(na, nm)
+        self._inv_c_t = tuple(self._inv_c.tolist())
 
     def effective(
         self, *, alpha_deg, mach, altitude_ft, p_rad_s, q_rad_s, r_rad_s, c_required
@@ -139,21 +148,37 @@ class NN1:
     ) -> np.ndarray:  # fmt: skip
         """:meth:`deflections` at one state, in plain floats (the per-step path; equal to the
         batched result to rounding, tested)."""
-        ca, cm = self._centres[:, 0], self._centres[:, 1]
-        da = (alpha_deg - ca) / self._widths[:, 0]
-        dm = (mach - cm) / self._widths[:, 1]
-        phi = np.empty(len(ca) + 1)
-        phi[:-1] = np.exp(-0.5 * (da * da + dm * dm))
-        phi[-1] = 1.0
+        c0, c1, c2 = np.asarray(c_required, float).tolist()
+        return np.array(
+            self.deflections_values(alpha_deg, mach, altitude_ft, p_rad_s, q_rad_s, r_rad_s,
+                                    c0, c1, c2)
+        )  # fmt: skip
+
+    def deflections_values(
+        self, alpha_deg: float, mach: float, altitude_ft: float, p_rad_s: float,
+        q_rad_s: float, r_rad_s: float, c_roll: float, c_pitch: float, c_yaw: float,
+    ) -> tuple[float, float, float]:  # fmt: skip
+        """:meth:`deflections_one` with the required coefficients as floats; returns (left
+        stab, right stab, rudder) in deg (Eqs. 26-28)."""
+        # phi_j = exp(-0.5 (da_j^2 + dm_j^2)) over the grid: the squared scaled distances on
+        # the two axes in floats, their outer sum, then numpy's exp (the batched path's).
+        da2 = [d * d for d in [(alpha_deg - c) / w for c, w in self._alpha_cw]]
+        dm2 = [d * d for d in [(mach - c) / w for c, w in self._mach_cw]]
+        grid = self._phi_grid
+        np.add.outer(da2, dm2, out=grid)
+        grid *= -0.5
+        np.exp(grid, out=grid)
+        phi = self._phi
         h = altitude_ft * self._inv_h
-        cl, cmq, cn = (float(v) for v in np.asarray(c_required, float) * self._inv_c)
+        k0, k1, k2 = self._inv_c_t
+        cl, cmq, cn = c_roll * k0, c_pitch * k1, c_yaw * k2
         q, p, r = q_rad_s, p_rad_s, r_rad_s
-        lon = np.array([1.0, h, q, cmq, h * cmq, q * q, q * cmq, cmq * cmq])
-        lat = np.array([1.0, h, p, r, cl, cn, h * p, h * r, h * cl, h * cn])
-        de = float(lon @ (self.x @ phi))
-        dt = float(lat @ (self.y @ phi))
-        dr = float(lat @ (self.z @ phi))
-        return np.array([de + dt, de - dt, dr])
+        lon = np.array((1.0, h, q, cmq, h * cmq, q * q, q * cmq, cmq * cmq))
+        lat = np.array((1.0, h, p, r, cl, cn, h * p, h * r, h * cl, h * cn))
+        de = float(lon.dot(self.x.dot(phi)))
+        dt = float(lat.dot(self.y.dot(phi)))
+        dr = float(lat.dot(self.z.dot(phi)))
+        return de + dt, de - dt, dr
 
     def deflections(self, **kw) -> np.ndarray:
         """(left stab, right stab, rudder) (deg, (..., 3)); same arguments as :meth:`effective`."""

@@ -504,65 +504,71 @@ def solve_fixed_point(
     return FixedPointResult(a, conv, g, it, margin)
 
 
-def _solve_channels_scalar(
-    coeffs: np.ndarray, v: np.ndarray, inv_s: np.ndarray, a0: np.ndarray, max_iter: int, tol: float
-) -> FixedPointResult:
-    """Same Newton iteration as :func:`solve_fixed_point` for a few channels (2-D ``coeffs``),
-    run in Python floats. Used by :meth:`NN2.output`: for 3 channels it is ~7x faster than the
-    numpy version, whose cost is dominated by per-call overhead on 3-element arrays."""
-    out, res, conv, marg = [], [], [], []
-    iters = 0
-    for cs, vi, ki, ai0 in zip(
-        coeffs.tolist(), v.tolist(), inv_s.tolist(), a0.tolist(), strict=True
-    ):
-        ai = ai0
-        it = 0
-        if len(cs) == 4:  # the paper's cubic in u (Eq. 30), unrolled
-            c0, c1, c2, c3 = cs
-            d1, d2, d3 = c1 * ki, 2.0 * c2 * ki, 3.0 * c3 * ki
-            while True:
-                z = (vi - ai) * ki
-                g = ai - (((c3 * z + c2) * z + c1) * z + c0)
-                if abs(g) <= tol or it >= max_iter:
-                    break
-                gp = 1.0 + (d3 * z + d2) * z + d1
-                ai -= g / (gp if gp != 0.0 else 1e-12)
-                it += 1
+def _newton_channel(
+    cs: list[float], vi: float, ki: float, ai0: float, max_iter: int, tol: float
+) -> tuple[float, float, bool, float, int]:
+    """The Newton iteration of :func:`solve_fixed_point` for one channel in Python floats:
+    coefficients ``cs`` (c_0 ..), ``v``, ``1 / u_scale``, warm start; returns ``(u_ad,
+    residual, converged, margin, iterations)``, with the same root fallback."""
+    ai = ai0
+    it = 0
+    if len(cs) == 4:  # the paper's cubic in u (Eq. 30), unrolled
+        c0, c1, c2, c3 = cs
+        d1, d2, d3 = c1 * ki, 2.0 * c2 * ki, 3.0 * c3 * ki
+        while True:
+            z = (vi - ai) * ki
+            g = ai - (((c3 * z + c2) * z + c1) * z + c0)
+            if abs(g) <= tol or it >= max_iter:
+                break
             gp = 1.0 + (d3 * z + d2) * z + d1
-        else:
-            rc = cs[::-1]  # c_deg .. c_0 (Horner order)
-            dc = [n * cs[n] * ki for n in range(len(cs) - 1, 0, -1)]  # p'(z)/u_scale
-            while True:
-                z = (vi - ai) * ki
-                p = 0.0
-                for cn in rc:
-                    p = p * z + cn
-                g = ai - p
-                if abs(g) <= tol or it >= max_iter:
-                    break
-                dp = 0.0
-                for cn in dc:
-                    dp = dp * z + cn
-                gp = 1.0 + dp
-                ai -= g / (gp if gp != 0.0 else 1e-12)
-                it += 1
+            ai -= g / (gp if gp != 0.0 else 1e-12)
+            it += 1
+        gp = 1.0 + (d3 * z + d2) * z + d1
+    else:
+        rc = cs[::-1]  # c_deg .. c_0 (Horner order)
+        dc = [n * cs[n] * ki for n in range(len(cs) - 1, 0, -1)]  # p'(z)/u_scale
+        while True:
+            z = (vi - ai) * ki
+            p = 0.0
+            for cn in rc:
+                p = p * z + cn
+            g = ai - p
+            if abs(g) <= tol or it >= max_iter:
+                break
             dp = 0.0
             for cn in dc:
                 dp = dp * z + cn
             gp = 1.0 + dp
-        ok = abs(g) <= tol
-        if not ok:  # rare: real roots of the polynomial form, nearest the warm start
-            fb = _root_fallback(cs, vi, 1.0 / ki, ai0, tol)
-            if fb is not None and (fb[2] or not math.isfinite(ai)):
-                ai, g, ok, gp = fb
-            if not math.isfinite(ai):
-                ai = ai0
-        out.append(ai)
-        res.append(g)
-        conv.append(ok)
-        marg.append(gp)
-        iters = max(iters, it)
-    return FixedPointResult(np.array(out), np.array(conv), np.array(res), iters, np.array(marg))
+            ai -= g / (gp if gp != 0.0 else 1e-12)
+            it += 1
+        dp = 0.0
+        for cn in dc:
+            dp = dp * z + cn
+        gp = 1.0 + dp
+    ok = abs(g) <= tol
+    if not ok:  # rare: real roots of the polynomial form, nearest the warm start
+        fb = _root_fallback(cs, vi, 1.0 / ki, ai0, tol)
+        if fb is not None and (fb[2] or not math.isfinite(ai)):
+            ai, g, ok, gp = fb
+        if not math.isfinite(ai):
+            ai = ai0
+    return ai, g, ok, gp, it
+
+
+def _solve_channels_scalar(
+    coeffs: np.ndarray, v: np.ndarray, inv_s: np.ndarray, a0: np.ndarray, max_iter: int, tol: float
+) -> FixedPointResult:
+    """Same Newton iteration as :func:`solve_fixed_point` for a few channels (2-D ``coeffs``),
+    run in Python floats (:func:`_newton_channel`): for 3 channels it is ~7x faster than the
+    numpy version, whose cost is dominated by per-call overhead on 3-element arrays."""
+    rows = [
+        _newton_channel(cs, vi, ki, ai0, max_iter, tol)
+        for cs, vi, ki, ai0 in zip(
+            coeffs.tolist(), v.tolist(), inv_s.tolist(), a0.tolist(), strict=True
+        )
+    ]
+    out, res, conv, marg, its = zip(*rows, strict=True)
+    return FixedPointResult(np.array(out), np.array(conv), np.array(res), max(its), np.array(marg))
 
 
 def solve_u_ad(
@@ -619,29 +625,47 @@ class NN2:
         n_l, n_m = cfg.alpha_max_power + 1, cfg.altitude_max_power + 1
         self._l_exp = np.repeat(np.arange(n_l), n_m)  # (l, m) of the alpha^l h^m terms, m fastest
         self._m_exp = np.tile(np.arange(n_m), n_l)
+        n_u = cfg.u_max_power + 1  # the same exponents, each repeated per power of u
+        self._l_exp_u, self._m_exp_u = np.repeat(self._l_exp, n_u), np.repeat(self._m_exp, n_u)
         self._inv_h = 1.0 / cfg.altitude_scale_ft
         self._u_scale = cfg.u_scale_array
         self._inv_u = 1.0 / self._u_scale
+        self._inv_u_t = tuple(self._inv_u.tolist())
+        self._u_exps = np.arange(cfg.u_max_power + 1)
         self._gamma = np.array(cfg.gamma)
         self._dead_zone = np.array(cfg.dead_zone)
         self._dead_zone_on = any(cfg.dead_zone)
         self._p_key: Any = None
         self._p: tuple[np.ndarray, ...] = _p_entries(np.ones(3), np.ones(3))
+        self._p_gains: tuple[Any, Any] = (None, None)
+        self._p_values: tuple[list[float], list[float]] = ([], [])
         self._sigma: float | np.ndarray = np.array(cfg.sigma) if any(cfg.sigma) else 0.0
         self._w_max = None if cfg.w_max is None else np.array(cfg.w_max)
+        # Plain Eq. 31 (no dead zone, e-modification or projection): the in-place update path.
+        self._plain = not (self._dead_zone_on or any(cfg.sigma) or cfg.w_max is not None)
         self.weights = np.zeros((3, cfg.n_basis))
+        self._w3 = tuple(self.weights.reshape(3, cfg.n_base, cfg.u_max_power + 1))  # views
+        self._w_dot = np.empty_like(self.weights)  # scratch for the update, (3, 840)
         self.reset()
 
     def reset(self) -> None:
         """Zero the weights and all diagnostics (start of an episode)."""
         self.weights[...] = 0.0
-        self.u_ad = np.zeros(3)
-        self.u = np.zeros(3)
-        self.converged = np.ones(3, dtype=bool)
-        self.s = np.zeros(3)
-        self._e = np.zeros(3)
-        self._e_dot = np.zeros(3)
+        zero = (0.0, 0.0, 0.0)
+        self._u_ad = self._u = self._s = self._e = self._e_dot = zero
+        self._converged = (True, True, True)
         self._e_norm: np.ndarray | None = None
+        self._base: np.ndarray | None = None
+        self._un_pow: np.ndarray | None = None
+        self._base_u: np.ndarray | None = None
+        self._fp: tuple = ()  # _newton_channel's results per channel
+
+    u_ad = property(lambda self: np.array(self._u_ad, dtype=float), doc="Last u_ad (3,).")
+    u = property(lambda self: np.array(self._u, dtype=float), doc="Last u = v - u_ad (3,).")
+    converged = property(
+        lambda self: np.array(self._converged, dtype=bool), doc="Eq. 16 solved, per channel."
+    )
+    s = property(lambda self: np.array(self._s, dtype=float), doc="Last s = e^T P b (3,).")
 
     @property
     def weight_norms(self) -> np.ndarray:
@@ -655,9 +679,10 @@ class NN2:
         ``alpha^l h^m`` sigma-pi terms come from precomputed (l, m) exponent tables and are
         combined with the Mach Gaussians in one outer product.
         """
-        t = float(mach) - self._centres
+        t = np.subtract(mach, self._centres)
         phi = np.exp(t * t * self._neg_half_inv_w2)
-        ah = float(alpha_rad) ** self._l_exp * (float(altitude_ft) * self._inv_h) ** self._m_exp
+        power = np.power
+        ah = power(alpha_rad, self._l_exp) * power(altitude_ft * self._inv_h, self._m_exp)
         return (phi[:, None] * ah).ravel()
 
     def output(
@@ -671,27 +696,55 @@ class NN2:
         ``info["converged"]`` is False. Watch ``info["margin"]`` (see
         :class:`FixedPointResult`): values near 0 mean the learned ``d u_ad / d u`` approaches 1.
         """
-        cfg = self.config
-        v = np.asarray(v, dtype=float)
-        base = self.base(mach, alpha_rad, altitude_ft)
-        coeffs = u_polynomial_coeffs(self.weights, base, cfg.u_max_power)
-        res = _solve_channels_scalar(
-            coeffs, v, self._inv_u, self.u_ad, cfg.fixed_point_iterations, cfg.fixed_point_tol
-        )
-        u = v - res.u_ad
-        un_pow = monomials(u * self._inv_u, cfg.u_max_power)  # (3, 4)
-        beta = np.einsum("b,cn->cbn", base, un_pow).reshape(3, -1)  # = sigma_pi(base, un_pow)
-        self.u_ad = res.u_ad
-        self.u = u
-        self.converged = res.converged
+        v0, v1, v2 = np.broadcast_to(np.asarray(v, dtype=float), (3,)).tolist()
+        self.output_values(mach, alpha_rad, altitude_ft, v0, v1, v2)
+        r = self._fp
         info = {
-            "converged": res.converged,
-            "residual": res.residual,
-            "iterations": res.iterations,
-            "margin": res.margin,
-            "u": u,
+            "converged": self.converged,
+            "residual": np.array([ri[1] for ri in r]),
+            "iterations": max(ri[4] for ri in r),
+            "margin": np.array([ri[3] for ri in r]),
+            "u": self.u,
         }
-        return res.u_ad, beta, info
+        return self.u_ad, self._beta(), info
+
+    def output_values(
+        self, mach: float, alpha_rad: float, altitude_ft: float, v0: float, v1: float, v2: float
+    ) -> tuple[tuple[float, float, float], tuple[bool, bool, bool]]:
+        """:meth:`output` in plain floats (the per-step path): ``(u_ad, converged)`` as
+        3-tuples for ``v = (v0, v1, v2)``; ``beta`` is kept for :meth:`update_values`.
+
+        The coefficients of the cubic in ``u`` (Eq. 30) are ``base @ W_i`` in one matmul; the
+        Eq. 16 Newton solve runs per channel in floats (:func:`_newton_channel`)."""
+        cfg = self.config
+        # The base, each entry repeated per power of u (the layout of beta, for the update):
+        # the sigma-pi terms of nn2_base with the exponent tables repeated, then every n-th.
+        t = np.subtract(mach, self._centres)
+        phi = np.exp(t * t * self._neg_half_inv_w2)
+        ah = np.power(alpha_rad, self._l_exp_u) * np.power(altitude_ft * self._inv_h, self._m_exp_u)
+        base_u = self._base_u = (phi[:, None] * ah).ravel()
+        base = self._base = base_u[:: cfg.u_max_power + 1].copy()  # = self.base(...)
+        w0, w1, w2 = self._w3
+        if w0.base is not self.weights:  # the weights array was replaced (or is a view)
+            w0, w1, w2 = self._w3 = tuple(self.weights.reshape(3, cfg.n_base, -1))
+        # = u_polynomial_coeffs(weights, base) (the same vector-matrix products, channel-wise)
+        c0, c1, c2 = base.dot(w0).tolist(), base.dot(w1).tolist(), base.dot(w2).tolist()
+        n_iter, tol = cfg.fixed_point_iterations, cfg.fixed_point_tol
+        (k0, k1, k2), (a0, a1, a2) = self._inv_u_t, self._u_ad
+        r0 = _newton_channel(c0, v0, k0, a0, n_iter, tol)
+        r1 = _newton_channel(c1, v1, k1, a1, n_iter, tol)
+        r2 = _newton_channel(c2, v2, k2, a2, n_iter, tol)
+        self._fp = (r0, r1, r2)
+        u_ad = self._u_ad = (r0[0], r1[0], r2[0])
+        conv = self._converged = (r0[2], r1[2], r2[2])
+        u0, u1, u2 = self._u = (v0 - u_ad[0], v1 - u_ad[1], v2 - u_ad[2])
+        # = monomials(u / u_scale, u_max_power)
+        self._un_pow = np.array((u0 * k0, u1 * k1, u2 * k2))[:, None] ** self._u_exps
+        return u_ad, conv
+
+    def _beta(self) -> np.ndarray:
+        """The basis ``beta`` (3, 840) of the last output: ``base (x) un^n`` (Eq. 30)."""
+        return np.einsum("b,cn->cbn", self._base, self._un_pow).reshape(3, -1)
 
     def update(
         self,
@@ -728,8 +781,43 @@ class NN2:
         self.weights += w_dot
         if self._w_max is not None:
             self.weights = project_to_ball(self.weights, self._w_max)
-        self.s = s
+        self._s = s
         self._e, self._e_dot, self._e_norm = e, e_dot, e_norm
+
+    def update_values(
+        self,
+        dt_s: float,
+        e: tuple[float, float, float],
+        e_dot: tuple[float, float, float],
+        kp: np.ndarray,
+        kd: np.ndarray,
+    ) -> None:
+        """:meth:`update` with the ``beta`` of the last :meth:`output_values` and the errors
+        as 3-tuples (the per-step path). Plain Eq. 31 runs in place on the weights, with the
+        operations of :func:`adaptation_rate` in the same order; the options take
+        :meth:`update`."""
+        if not self._plain:
+            self.update(dt_s, np.array(e), np.array(e_dot), self._beta(), kp, kd)
+            return
+        if kp is not self._p_gains[0] or kd is not self._p_gains[1] or kp.flags.writeable:
+            _, p12, p22 = self._p_cached(kp, kd)
+            self._p_gains = (kp, kd)
+            self._p_values = (p12.tolist(), p22.tolist())
+        (p0, p1, p2), (q0, q1, q2) = self._p_values
+        g0, g1, g2 = self.config.gamma
+        s0, s1, s2 = self._s = (p0 * e[0] + q0 * e_dot[0], p1 * e[1] + q1 * e_dot[1],
+                                p2 * e[2] + q2 * e_dot[2])  # fmt: skip
+        # beta = base (x) un^n laid out flat (base repeated per power, powers tiled per base
+        # entry), so that every product runs over contiguous rows of 840
+        w_dot = np.multiply(
+            self._base_u,
+            self._un_pow.repeat(self.config.n_base, axis=0).reshape(3, -1),
+            out=self._w_dot,
+        )
+        w_dot *= np.array(((-(g0 * s0),), (-(g1 * s1),), (-(g2 * s2),)))
+        w_dot *= dt_s
+        self.weights += w_dot
+        self._e, self._e_dot, self._e_norm = e, e_dot, None
 
     def _p_cached(self, kp: ArrayLike, kd: ArrayLike) -> tuple[np.ndarray, ...]:
         """Eq. 24 entries, recomputed only when the gain values change."""
@@ -744,7 +832,7 @@ class NN2:
         """``||e_i||_P`` (Eq. 22) at the last :meth:`update` (3,)."""
         if self._e_norm is None:
             p11, p12, p22 = self._p
-            e, ed = self._e, self._e_dot
+            e, ed = np.asarray(self._e, dtype=float), np.asarray(self._e_dot, dtype=float)
             self._e_norm = np.sqrt(p11 * e * e + 2.0 * p12 * e * ed + p22 * ed * ed)
         return self._e_norm
 
