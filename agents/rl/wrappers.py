@@ -80,6 +80,31 @@ def incremental_to_env_action(
     return np.clip(env_action, -1.0, 1.0).astype(np.float32)
 
 
+_I_LEFT = OBS_FIELDS.index("left_stab_deg")
+_CENTER_F = tuple(float(v) for v in _SURF_CENTER)
+_HALF_F = tuple(float(v) for v in _SURF_HALF)
+
+
+def _incremental_one(
+    action: Any, observation: np.ndarray, increment_deg: tuple[float, float, float]
+) -> np.ndarray:
+    """:func:`incremental_to_env_action` for one ``(3,)`` action, in Python floats (the same
+    float64 operations in the same order, so bit-identical; a third of the numpy cost)."""
+    a0, a1, a2 = (min(max(float(x), -1.0), 1.0) for x in action)
+    ks, kd, kr = increment_deg
+    sym, diff = ks * a0, kd * a1
+    i = _I_LEFT
+    p0, p1, p2 = float(observation[i]), float(observation[i + 1]), float(observation[i + 2])
+    (c0, c1, c2), (h0, h1, h2) = _CENTER_F, _HALF_F
+    e0 = (p0 + (sym + diff) - c0) / h0
+    e1 = (p1 + (sym - diff) - c1) / h1
+    e2 = (p2 + kr * a2 - c2) / h2
+    return np.array(
+        [min(max(e0, -1.0), 1.0), min(max(e1, -1.0), 1.0), min(max(e2, -1.0), 1.0)],
+        dtype=np.float32,
+    )
+
+
 class IncrementalActions(gymnasium.Wrapper):
     """Takes agent actions ``(sym, diff, rudder)`` (see :func:`incremental_to_env_action`) and
     steps the wrapped ``F18Env`` with the surface commands they make from the last
@@ -99,7 +124,10 @@ class IncrementalActions(gymnasium.Wrapper):
 
     def step(self, action):
         assert self._obs is not None, "reset() first"
-        env_action = incremental_to_env_action(action, self._obs, self.increment_deg)
+        if np.shape(action) == (3,):
+            env_action = _incremental_one(action, self._obs, self.increment_deg)
+        else:
+            env_action = incremental_to_env_action(action, self._obs, self.increment_deg)
         obs, reward, terminated, truncated, info = self.env.step(env_action)
         self._obs = obs
         return obs, reward, terminated, truncated, info
