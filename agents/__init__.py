@@ -7,6 +7,9 @@ descriptions.
 
 - ``nn1+nn2``: Kim & Calise's CAS with the off-line inverse NN1 and the on-line network NN2;
 - ``nn1``: the same with NN2 switched off;
+- ``nn1-nominal+nn2`` and ``nn1-nominal``: the same two with NN1 trained on the nominal
+  (low-speed) model instead of the plant's (:mod:`agents.nn1`): an inverse with a real
+  modelling error, the case NN2 is designed for;
 - ``ndi``: the same CAS with the exact inversion of the plant model each step (the paper's
   near-exact reference);
 - ``gain-scheduled``: a classical linear CAS (LQR with integral action designed on JSBSim
@@ -28,6 +31,9 @@ from agents.policy import Policy
 _DESCRIPTIONS = {
     "nn1+nn2": "Kim & Calise CAS: off-line NN1 inverse + on-line adaptive NN2 (the paper)",
     "nn1": "Kim & Calise CAS with the off-line NN1 inverse only (NN2 off)",
+    "nn1-nominal+nn2": "nn1+nn2 with NN1 trained on the nominal low-speed model (a model "
+    "error for NN2 to cancel)",
+    "nn1-nominal": "nn1 with NN1 trained on the nominal low-speed model (NN2 off)",
     "ndi": "the same CAS with the exact model inversion each step (the paper's reference)",
     "gain-scheduled": "classical CAS: LQR with integral action on JSBSim linearizations, "
     "gains scheduled in Mach and altitude",
@@ -36,10 +42,13 @@ _DESCRIPTIONS = {
 }
 
 
-def _feedback_linearizing(name: str, inverse: str, adapt: bool) -> Callable[..., Policy]:
+def _feedback_linearizing(
+    name: str, inverse: str, adapt: bool, nominal: bool = False
+) -> Callable[..., Policy]:
     def build(**options: Any) -> Policy:
         from agents.cas import CASConfig
         from agents.fl_policy import FeedbackLinearizingPolicy, FLConfig
+        from agents.nn1 import NN1, NOMINAL_RECORD_FILE, NOMINAL_WEIGHTS_FILE
         from agents.nn2 import NN2Config
 
         cas = options.pop("cas", None)
@@ -52,7 +61,8 @@ def _feedback_linearizing(name: str, inverse: str, adapt: bool) -> Callable[...,
         if options:
             raise TypeError(f"agent {name!r}: unknown options {sorted(options)}")
         cfg = FLConfig(inverse=inverse, adapt=adapt, cas=cas, nn2=nn2, exact_alongside=exact)
-        return FeedbackLinearizingPolicy(name, cfg)
+        net = NN1.load(NOMINAL_WEIGHTS_FILE, NOMINAL_RECORD_FILE) if nominal else None
+        return FeedbackLinearizingPolicy(name, cfg, nn1=net)
 
     return build
 
@@ -81,6 +91,8 @@ def _learned(algo: str) -> Callable[..., Policy]:
 _REGISTRY: dict[str, Callable[..., Policy]] = {
     "nn1+nn2": _feedback_linearizing("nn1+nn2", "nn1", True),
     "nn1": _feedback_linearizing("nn1", "nn1", False),
+    "nn1-nominal+nn2": _feedback_linearizing("nn1-nominal+nn2", "nn1", True, nominal=True),
+    "nn1-nominal": _feedback_linearizing("nn1-nominal", "nn1", False, nominal=True),
     "ndi": _feedback_linearizing("ndi", "exact", False),
     "gain-scheduled": _gain_scheduled,
     "ppo": _learned("ppo"),

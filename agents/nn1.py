@@ -28,6 +28,14 @@ spacing in Mach.
 Retrain the shipped weights with ``python -m agents.nn1`` (about a second); the file
 ``agents/data/nn1.npz`` carries its training record (``nn1.json``: settings, held-out errors,
 SHA-256 of the weights).
+
+The nominal-model NN1 (``python -m agents.nn1 --nominal``, ``agents/data/nn1-nominal.npz``):
+the same network and samples, but the training model's aerodynamics are evaluated at Mach 0.3
+(``NN1Config.model_mach``), where every Mach table of this aircraft is 1 (or 0): it is the
+low-speed HARV database without the compressibility corrections the plant flies. That is the
+paper's premise for NN2, an off-line inverse trained on an imperfect nominal model; against
+the plant its held-out error is several degrees in the transonic region (``nn1-nominal.json``,
+``held_out_vs_plant``).
 """
 
 from __future__ import annotations
@@ -48,6 +56,11 @@ from nnfc_gym.plant import F18Model, flight_condition
 DATA_DIR = Path(__file__).resolve().parent / "data"
 WEIGHTS_FILE = DATA_DIR / "nn1.npz"
 RECORD_FILE = DATA_DIR / "nn1.json"
+NOMINAL_WEIGHTS_FILE = DATA_DIR / "nn1-nominal.npz"
+NOMINAL_RECORD_FILE = DATA_DIR / "nn1-nominal.json"
+NOMINAL_MODEL_MACH = 0.3
+"""Mach at which the nominal training model is evaluated: at and below it every Mach table of
+the aircraft XML is exactly 1 (lift, control effectiveness) or 0 (wave drag, AC shift)."""
 FORMAT_VERSION = 1
 
 
@@ -73,6 +86,10 @@ class NN1Config:
     n_held_out: int = 5000
     seed: int = 1997
     ridge: float = 1e-8
+    model_mach: float | None = None
+    """Mach the training model's aerodynamic tables are evaluated at (None: each sample's own
+    Mach, the plant's full model; ``NOMINAL_MODEL_MACH``: the low-speed nominal model). The
+    networks' Mach input is always the sample's Mach."""
 
     def centres(self) -> tuple[np.ndarray, np.ndarray]:
         a, m = np.meshgrid(self.alpha_centres_deg, self.mach_centres, indexing="ij")
@@ -231,11 +248,16 @@ def sample_envelope(cfg: NN1Config, n: int, rng: np.random.Generator) -> dict[st
     }
 
 
-def moment_coefficients(model: F18Model, s: dict[str, np.ndarray]) -> np.ndarray:
-    """Moment coefficients about the CG (n, 3) the model gives at sampled states."""
+def moment_coefficients(
+    model: F18Model, s: dict[str, np.ndarray], model_mach: float | None = None
+) -> np.ndarray:
+    """Moment coefficients about the CG (n, 3) the model gives at sampled states; with
+    ``model_mach`` the aerodynamic tables are read at that Mach (speed and dynamic pressure
+    stay the sample's)."""
     vt, qbar = flight_condition(s["mach"], s["altitude_ft"])
+    mach = s["mach"] if model_mach is None else np.full_like(s["mach"], model_mach)
     r = model.aero(
-        alpha_deg=s["alpha_deg"], beta_deg=0.0, mach=s["mach"], p_rad_s=s["p_rad_s"],
+        alpha_deg=s["alpha_deg"], beta_deg=0.0, mach=mach, p_rad_s=s["p_rad_s"],
         q_rad_s=s["q_rad_s"], r_rad_s=s["r_rad_s"], left_stab_deg=s["de"] + s["dt"],
         right_stab_deg=s["de"] - s["dt"], rudder_deg=s["dr"], qbar_psf=qbar, vt_fps=vt,
     )  # fmt: skip
@@ -269,17 +291,21 @@ def train(cfg: NN1Config | None = None, model: F18Model | None = None) -> NN1:
     rng = np.random.default_rng(cfg.seed)
     n_units = len(cfg.alpha_centres_deg) * len(cfg.mach_centres) + 1
     s_lon = sample_envelope(cfg, cfg.n_longitudinal, rng)
-    c_lon = moment_coefficients(model, s_lon)
+    c_lon = moment_coefficients(model, s_lon, cfg.model_mach)
     x = _lstsq(_design(cfg, s_lon, c_lon, False), s_lon["de"], cfg.ridge).reshape(8, n_units)
     s_lat = sample_envelope(cfg, cfg.n_lateral, rng)
-    c_lat = moment_coefficients(model, s_lat)
+    c_lat = moment_coefficients(model, s_lat, cfg.model_mach)
     yz = _lstsq(
         _design(cfg, s_lat, c_lat, True), np.column_stack([s_lat["dt"], s_lat["dr"]]), cfg.ridge
     )
     y = yz[:, 0].reshape(10, n_units)
     z = yz[:, 1].reshape(10, n_units)
     net = NN1(cfg, x, y, z)
-    net.record = {"held_out": held_out_errors(net, model, cfg.n_held_out, cfg.seed + 1)}
+    net.record = {
+        "held_out": held_out_errors(net, model, cfg.n_held_out, cfg.seed + 1, cfg.model_mach)
+    }
+    if cfg.model_mach is not None:
+        net.record["held_out_vs_plant"] = held_out_errors(net, model, cfg.n_held_out, cfg.seed + 1)
     net.record["training"] = {
         "n_longitudinal": cfg.n_longitudinal,
         "n_lateral": cfg.n_lateral,
@@ -288,11 +314,14 @@ def train(cfg: NN1Config | None = None, model: F18Model | None = None) -> NN1:
     return net
 
 
-def held_out_errors(net: NN1, model: F18Model, n: int, seed: int) -> dict[str, float]:
-    """RMS and 99th-percentile errors (deg) of de, dt, dr on fresh envelope samples."""
+def held_out_errors(
+    net: NN1, model: F18Model, n: int, seed: int, model_mach: float | None = None
+) -> dict[str, float]:
+    """RMS and 99th-percentile errors (deg) of de, dt, dr on fresh envelope samples, against
+    ``model`` (read at ``model_mach``, see :func:`moment_coefficients`; None: the full model)."""
     rng = np.random.default_rng(seed)
     s = sample_envelope(net.config, n, rng)
-    c = moment_coefficients(model, s)
+    c = moment_coefficients(model, s, model_mach)
     e = net.effective(
         alpha_deg=s["alpha_deg"], mach=s["mach"], altitude_ft=s["altitude_ft"],
         p_rad_s=s["p_rad_s"], q_rad_s=s["q_rad_s"], r_rad_s=s["r_rad_s"], c_required=c,
@@ -307,11 +336,18 @@ def held_out_errors(net: NN1, model: F18Model, n: int, seed: int) -> dict[str, f
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description="Retrain NN1 from the plant model and ship it.")
-    ap.add_argument("--out", type=Path, default=WEIGHTS_FILE, help="weights file (.npz)")
+    ap.add_argument(
+        "--nominal",
+        action="store_true",
+        help=f"train on the nominal (low-speed, Mach {NOMINAL_MODEL_MACH}) model instead",
+    )
+    ap.add_argument("--out", type=Path, default=None, help="weights file (.npz)")
     a = ap.parse_args(argv)
-    net = train()
-    net.save(a.out, a.out.with_suffix(".json"))
-    print(json.dumps(net.record["held_out"], indent=2))
+    cfg = NN1Config(model_mach=NOMINAL_MODEL_MACH) if a.nominal else NN1Config()
+    out = a.out or (NOMINAL_WEIGHTS_FILE if a.nominal else WEIGHTS_FILE)
+    net = train(cfg)
+    net.save(out, out.with_suffix(".json"))
+    print(json.dumps({k: v for k, v in net.record.items() if k.startswith("held_out")}, indent=2))
 
 
 if __name__ == "__main__":

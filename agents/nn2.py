@@ -170,12 +170,16 @@ class NN2Config:
     Fixed point (Eq. 16): at most ``fixed_point_iterations`` Newton steps, stop when
     ``|u_ad - w^T beta(v - u_ad)| <= fixed_point_tol`` (rad/s^2).
 
-    Default ``gamma`` = 100: with the paper's attitude gains (kp = 76.6, kd = 12.4) ``s`` is
-    small (``s ~ 0.0065 e + 0.041 e_dot``). On the F/A-18 high-g turns (with the CAS's
-    pseudo-control hedging) 100 is stable on every member of ``high-g-turn-grid`` and recovers
-    the 5 g response after a 30% left-stabilator loss (nz 1% settling 2.6 s against 10.9 s
-    without NN2), while 300 and 1000 diverge (the Eq. 16 fixed point folds); tune per
-    application.
+    Defaults ``u_scale = (60, 10, 5)`` rad/s^2 and ``gamma = (1000, 5000, 6000)`` (phi, theta,
+    psi), tuned on this F/A-18 (``nnfc-bench``; the numbers are in docs/paper-reproduction.md):
+    the adaptation gain NN2 adds is about ``gamma |beta|^2 (P12 e + P22 e')``, and ``|beta|^2``
+    grows as ``un^6`` through the cubic ``u`` terms, so ``u_scale`` is set near the largest
+    pseudo-controls the maneuvers need (roll accelerations of tens of rad/s^2 in the roll
+    doublet) to keep ``|un| <~ 1``. With the first tuning, ``u_scale = (5, 2, 1)``, any
+    ``gamma`` above ~100 diverged (the effective gain exploded with ``|u|``) and 100 left NN2
+    nearly idle. These values are stable on every shipped scenario with both NN1s and still at
+    twice the gains (gain margin >= 2); with the nominal-model NN1 they cut the inversion error
+    7-17x on the transonic high-g turns. Tune per application.
     """
 
     mach_centres: tuple[float, ...] = MACH_CENTRES
@@ -185,8 +189,8 @@ class NN2Config:
     altitude_max_power: int = 1
     u_max_power: int = 3
     altitude_scale_ft: float = 40000.0
-    u_scale: tuple[float, float, float] = (5.0, 2.0, 1.0)
-    gamma: tuple[float, float, float] = (100.0, 100.0, 100.0)
+    u_scale: tuple[float, float, float] = (60.0, 10.0, 5.0)
+    gamma: tuple[float, float, float] = (1000.0, 5000.0, 6000.0)
     dead_zone: tuple[float, float, float] = (0.0, 0.0, 0.0)
     sigma: tuple[float, float, float] = (0.0, 0.0, 0.0)
     w_max: tuple[float, float, float] | None = None

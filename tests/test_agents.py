@@ -145,7 +145,7 @@ def test_predict_refuses_nan_and_resets_on_episode_start():
     np.testing.assert_array_equal(a0, a1)
 
 
-@pytest.mark.parametrize("agent_name", ["ndi", "nn1"])
+@pytest.mark.parametrize("agent_name", ["ndi", "nn1", "nn1+nn2"])
 def test_high_g_turn_is_tracked_with_a_first_order_5g_response(agent_name):
     env, _, _, info = _fly(agent_name, "high-g-turn")
     assert info["end_reason"] == "time_limit"

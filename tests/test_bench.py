@@ -286,6 +286,18 @@ def test_atomic_write_leaves_no_temp_files(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]
 
 
+def test_ctrl_c_during_a_write_waits_for_the_whole_file(tmp_path):
+    """SIGINT arriving mid-write is delivered after the file is complete and in place."""
+    target = tmp_path / "file.txt"
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_open(target, "w") as fh:
+            fh.write("first half, ")
+            os.kill(os.getpid(), signal.SIGINT)
+            fh.write("second half\n")
+    assert target.read_text() == "first half, second half\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]
+
+
 def test_progress_bar_text():
     buf = io.StringIO()
     bar = Progress(4, buf)
@@ -358,19 +370,29 @@ def _entry(agent: str, scenario: str, grid: str | None = None, mach: float = 0.6
 def test_paper_report_verdicts_follow_the_numbers():
     """The verdicts are computed from the results: flip a number, the verdict follows."""
     g = "high-g-turn-grid"
-    runs = [
-        _entry("nn1", f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=1.0),
-        _entry("nn1+nn2", f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=0.05),
-        _entry("nn1", f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=2.0),
-        _entry("nn1+nn2", f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=0.1),
-        _entry("nn1", "high-g-turn-outside", stable=False, rms_nz_error_g=3.0),
-        _entry(
-            "nn1+nn2",
-            "high-g-turn-outside",
-            rms_nz_error_g=0.1,
-            nz_overshoot_pct=0.0,
-            nz_settling_time_s=2.5,
-        ),
+    runs = []
+    for base in ("nn1", "nn1-nominal"):
+        runs += [
+            _entry(base, f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=1.0),
+            _entry(
+                f"{base}+nn2", f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=0.1
+            ),
+            _entry(base, f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=2.0),
+            _entry(
+                f"{base}+nn2", f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=0.3
+            ),
+            _entry(
+                base, "high-g-turn-outside", stable=False, rms_left_stab_inversion_error_deg=3.0
+            ),
+            _entry(
+                f"{base}+nn2",
+                "high-g-turn-outside",
+                rms_left_stab_inversion_error_deg=0.2,
+                nz_overshoot_pct=0.0,
+                nz_settling_time_s=2.5,
+            ),
+        ]
+    runs += [
         _entry("nn1+nn2", "high-g-turn", nz_overshoot_pct=0.5, nz_settling_time_s=2.3),
         _entry("ndi", "high-g-turn", rms_p_error_roll_deg_s=1.0),
         _entry("nn1+nn2", "left-stab-loss-30", rms_p_error_roll_deg_s=1.2),
@@ -379,20 +401,25 @@ def test_paper_report_verdicts_follow_the_numbers():
     doc = {"meta": meta, "runs": runs}
     text = paper_report(doc)
     verdicts = [line for line in text.splitlines() if line.startswith("| (")]
-    assert len(verdicts) == 4
+    assert len(verdicts) == 6
     assert all(line.endswith("| **holds** |") for line in verdicts), verdicts
     assert "nnfc-bench paper --out x" in text and "2026-01-01" in text
     assert "How this plant differs from the paper's" in text
     assert "Dryden" in text and "HARV" in text
+    assert "nominal" in text
 
-    runs[3]["metrics"]["rms_left_stab_inversion_error_deg"] = 0.5  # ratio 4: lower, not 10x
-    runs[6]["metrics"]["nz_overshoot_pct"] = 20.0
-    runs[8]["metrics"].update(stable=False, end_reason="beta_limit")
-    runs[4]["metrics"].update(stable=True, end_reason="time_limit")  # nn1 3.0 g vs 0.1 g
+    runs[3]["metrics"]["rms_left_stab_inversion_error_deg"] = 0.5  # ratio 4: lower, not 5x
+    runs[4]["metrics"].update(stable=True, end_reason="time_limit")  # nn1 stable, error 15x
+    runs[10]["metrics"].update(stable=True, end_reason="time_limit")  # nominal stable...
+    runs[10]["metrics"]["rms_left_stab_inversion_error_deg"] = 0.5  # ... and not degraded
+    runs[12]["metrics"]["nz_overshoot_pct"] = 20.0
+    runs[14]["metrics"].update(stable=False, end_reason="beta_limit")
     verdicts = [line for line in paper_report(doc).splitlines() if line.startswith("| (")]
     assert [v.rsplit("**", 2)[1] for v in verdicts] == [
-        "partly",
-        "partly",
-        "partly",
-        "does not hold",
+        "partly",  # a1: one member below 5x
+        "holds",  # a2
+        "partly",  # b1: both stable, nn1 degraded
+        "does not hold",  # b2: both stable, not degraded
+        "partly",  # c: overshoot 20 %
+        "does not hold",  # d: departed
     ]

@@ -25,7 +25,7 @@ from typing import Any
 
 __all__ = ["PAPER_FIGURES", "PAPER_FULL", "PAPER_QUICK", "main"]
 
-PAPER_AGENTS = ("nn1", "nn1+nn2", "ndi")
+PAPER_AGENTS = ("nn1", "nn1+nn2", "ndi", "nn1-nominal", "nn1-nominal+nn2")
 PAPER_FULL: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("high-g-turn-grid", PAPER_AGENTS),  # Figs. 8-9
     ("high-g-turn", PAPER_AGENTS),  # Fig. 10
@@ -35,14 +35,14 @@ PAPER_FULL: tuple[tuple[str, tuple[str, ...]], ...] = (
 """(scenario, agents) of ``nnfc-bench paper``."""
 PAPER_QUICK: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("high-g-turn", PAPER_AGENTS),
-    ("high-g-turn-outside", ("nn1", "nn1+nn2")),
+    ("high-g-turn-outside", ("nn1", "nn1+nn2", "nn1-nominal", "nn1-nominal+nn2")),
     ("left-stab-loss-30", ("nn1", "nn1+nn2")),
 )
 """(scenario, agents) of ``nnfc-bench paper --quick`` (no grid; ndi only on high-g-turn)."""
 PAPER_FIGURES: dict[str, str] = {
     "high-g-turn-grid (Figs. 8-9)": "Figs. 8-9: inversion error over the grid",
     "high-g-turn": "Fig. 10: high-g turn inside NN1's envelope",
-    "high-g-turn-outside": "Fig. 11: high-g turn from Mach 0.8",
+    "high-g-turn-outside": "Fig. 11: high-g turn above NN1's Mach range (from Mach 1.2)",
     "left-stab-loss-30": "Fig. 12: 30 % left-stabilator loss",
 }
 """Figures linked from the paper report (figure label -> caption); the rest stay in OUT."""
@@ -112,8 +112,8 @@ def _parser() -> argparse.ArgumentParser:
     pp.add_argument(
         "--quick",
         action="store_true",
-        help="a subset: high-g-turn (nn1, nn1+nn2, ndi), high-g-turn-outside and "
-        "left-stab-loss-30 (nn1, nn1+nn2); no grid",
+        help="a subset: high-g-turn (all five paper agents), high-g-turn-outside (the four "
+        "NN1 agents) and left-stab-loss-30 (nn1, nn1+nn2); no grid",
     )
     pp.add_argument(
         "--report",

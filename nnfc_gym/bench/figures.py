@@ -22,7 +22,13 @@ from nnfc_gym.plant import SURFACE_LIMITS_DEG
 
 __all__ = ["grid_figure", "make_figures", "moving_average", "scenario_figure"]
 
-_COLOURS = {"nn1": "tab:red", "nn1+nn2": "tab:blue", "ndi": "tab:green"}
+_COLOURS = {
+    "nn1": "tab:red",
+    "nn1+nn2": "tab:blue",
+    "ndi": "tab:green",
+    "nn1-nominal": "tab:orange",
+    "nn1-nominal+nn2": "tab:purple",
+}
 _OTHER = ("tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
 _EXACT_AGENTS = ("ndi",)
 """Agents that apply the exact inversion: their inversion error is zero by construction, so
