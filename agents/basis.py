@@ -8,6 +8,9 @@ dimensions and appends one trailing "feature" axis.
 * :func:`monomials`        -- polynomial ("sigma-pi") terms x^0 .. x^p.
 * :func:`sigma_pi`         -- all products of one term from each feature group (flattened
   outer product, first group most significant).
+* :func:`gaussian_exponent_coeffs` -- the Gaussians' exponents as quadratics in the offset of
+  the input from an origin (1-D or axis-aligned 2-D), so that one matrix-vector product and
+  one ``exp`` evaluate a whole bank of them at one point (the controllers' per-step path).
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["gaussian_rbf", "gaussian_rbf_2d", "monomials", "sigma_pi"]
+__all__ = ["gaussian_exponent_coeffs", "gaussian_rbf", "gaussian_rbf_2d", "monomials", "sigma_pi"]
 
 _EXPONENTS: dict[int, np.ndarray] = {}
 
@@ -75,3 +78,30 @@ def sigma_pi(*features: ArrayLike) -> NDArray[np.float64]:
         # f's feature axis goes to trailing position j: (..., 1 x j, K_j)
         out = out[..., None] * f.reshape(*f.shape[:-1], *((1,) * j), f.shape[-1])
     return out.reshape(*out.shape[: out.ndim - len(features)], -1)
+
+
+def gaussian_exponent_coeffs(
+    centres: ArrayLike, widths: ArrayLike, origin: ArrayLike = 0.0
+) -> NDArray[np.float64]:
+    """Exponents of Gaussians as quadratics in ``d = x - origin``, shape ``(K, 1 + 2 D)``.
+
+    For 1-D Gaussians (``centres``, ``widths`` of shape ``(K,)``, as :func:`gaussian_rbf`) row
+    ``k`` is ``(a, b, c)`` with ``-0.5 ((x - c_k) / w_k)^2 = a + b d + c d^2``; for axis-aligned
+    ones in D dimensions (``(K, D)``, e.g. :func:`gaussian_rbf_2d`, ``origin`` of shape
+    ``(D,)``) it is ``(a, b_x, c_x, b_y, c_y, ...)`` for ``(1, dx, dx^2, dy, dy^2, ...)``. Then
+    ``exp(Q @ (1, d, d^2, ...))`` is the whole bank at one point: one product and one ``exp``.
+    Expanding the square costs about ``eps ((|d| + |c_k - origin|) / w_k)^2`` in each
+    exponent, i.e. relative error ~1e-13 for inputs and centres within ~20 widths of
+    ``origin``.
+    """
+    c = np.asarray(centres, dtype=float)
+    w = np.asarray(widths, dtype=float)
+    k = -0.5 / (w * w)
+    e = c - np.asarray(origin, dtype=float)  # centres relative to the origin
+    cols = [k * e * e, -2.0 * k * e, k]  # per axis
+    if c.ndim == 1:
+        return np.stack(cols, axis=-1)
+    a, b, q = cols  # (K, D) each: the exponent is the sum over the axes
+    return np.column_stack(
+        [a.sum(axis=-1), *(x for d in range(c.shape[1]) for x in (b[:, d], q[:, d]))]
+    )

@@ -242,6 +242,7 @@ class LiftSlopeTable:
         self._rows, self._cols = self.alpha_deg.tolist(), self.mach.tolist()
         self._data = self.cl_alpha.tolist()
         self._cl = cl.tolist()
+        self._limit_row: tuple = (math.nan,)
 
     def nz_at_alpha(self, alpha_deg: float, mach: float, qbar_psf: float) -> float:
         """Load factor (g) of the zero-deflection lift at ``alpha_deg``."""
@@ -259,36 +260,56 @@ class LiftSlopeTable:
         self, alpha_limit_deg: float, alpha_rad: float, mach: float, qbar_psf: float
     ) -> tuple[float, float]:
         """``(nz_at_alpha(alpha_limit_deg, ...), z_alpha(alpha_rad, ...))`` in one lookup: the
-        arithmetic of :func:`interp2_scalar`, with the Mach interval found once (per step)."""
+        arithmetic of :func:`interp2_scalar`, with the Mach interval found once per step and the
+        alpha interval of ``alpha_limit_deg`` once per value."""
+        # min and max written out as comparisons (the same results, NaN included: max(a, b) is
+        # b if b > a else a); the per-step path
         rp, cp = self._rows, self._cols
-        c = min(max(mach, cp[0]), cp[-1])
-        j = min(max(bisect_right(cp, c) - 1, 0), len(cp) - 2)
+        c0, c1, jmax = cp[0], cp[-1], len(cp) - 2
+        c = c0 if c0 > mach else mach
+        c = c1 if c1 < c else c
+        j = bisect_right(cp, c) - 1
+        j = 0 if 0 > j else j
+        j = jmax if jmax < j else j
         fc = (c - cp[j]) / (cp[j + 1] - cp[j])
-        r = min(max(alpha_limit_deg, rp[0]), rp[-1])
-        i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
-        fr = (r - rp[i]) / (rp[i + 1] - rp[i])
-        d0, d1 = self._cl[i], self._cl[i + 1]
+        lim = self._limit_row
+        if lim[0] != alpha_limit_deg:  # the alpha interval of the limit, found once
+            r = min(max(alpha_limit_deg, rp[0]), rp[-1])
+            i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
+            lim = self._limit_row = (
+                alpha_limit_deg,
+                (r - rp[i]) / (rp[i + 1] - rp[i]),
+                self._cl[i],
+                self._cl[i + 1],
+            )
+        _, fr, d0, d1 = lim
         a = d0[j] + fc * (d0[j + 1] - d0[j])
         cl = a + fr * (d1[j] + fc * (d1[j + 1] - d1[j]) - a)
-        r = min(max(math.degrees(alpha_rad), rp[0]), rp[-1])
-        i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
+        r0, r1, imax = rp[0], rp[-1], len(rp) - 2
+        r = math.degrees(alpha_rad)
+        r = r0 if r0 > r else r
+        r = r1 if r1 < r else r
+        i = bisect_right(rp, r) - 1
+        i = 0 if 0 > i else i
+        i = imax if imax < i else i
         fr = (r - rp[i]) / (rp[i + 1] - rp[i])
         d0, d1 = self._data[i], self._data[i + 1]
         a = d0[j] + fc * (d0[j + 1] - d0[j])
         cla = a + fr * (d1[j] + fc * (d1[j + 1] - d1[j]) - a)
         qs = qbar_psf * self.s_over_w
-        return qs * cl, max(qs * max(cla, 0.5), 0.5)
+        za = qs * (0.5 if 0.5 > cla else cla)
+        return qs * cl, (0.5 if 0.5 > za else za)
 
 
 class CommandAugmentation:
     """State of the outer loop and the attitude commands (x_c, x_c', x_c'') of one episode.
 
     The state is held in plain floats: the per-step path (:meth:`advance`, :meth:`hedge_values`)
-    avoids numpy's per-call cost on 3-vectors; :meth:`update` and :meth:`hedge` are the same
-    steps on arrays. The 3x3 products stay numpy's (BLAS, with fused multiply-adds), so every
-    value is bit for bit the one of the array functions of this module. After each step ``t``
-    holds ``T`` (:func:`euler_rate_matrix`) and ``trig`` ``(sin phi, cos phi, sin theta,
-    cos theta, tan theta)``."""
+    avoids numpy's per-call cost on 3-vectors, the 3x3 products included; :meth:`update` and
+    :meth:`hedge` are the same steps on arrays (equal to the array functions of this module to
+    rounding, tested). After each step ``t_rows`` holds ``T`` (:func:`euler_rate_matrix`) row
+    by row (``t`` as a 3x3 array) and ``trig`` ``(sin phi, cos phi, sin theta, cos theta,
+    tan theta)``."""
 
     def __init__(self, config: CASConfig, model: F18Model):
         self.config = config
@@ -314,8 +335,14 @@ class CommandAugmentation:
         self.psi_prev = 0.0
         self.psi_turns = 0.0
         self._h = self._h_dot = self._nu_h = self._h_ddot = zero
-        self.t: np.ndarray | None = None
+        self._hedged = False
+        self.t_rows: tuple[float, ...] | None = None
         self.trig: tuple[float, float, float, float, float] | None = None
+
+    @property
+    def t(self) -> np.ndarray | None:
+        """``T`` (:func:`euler_rate_matrix`) at the last step, 3x3 (None before the first)."""
+        return None if self.t_rows is None else np.array(self.t_rows).reshape(3, 3)
 
     # The state as arrays (rad, rad/s, rad/s^2), for inspection.
     x_c = property(lambda self: np.array(self._x_c), doc="Attitude command x_c (rad).")
@@ -344,8 +371,9 @@ class CommandAugmentation:
         a1 = k1 * d1 - k0 * h1 - n1
         a2 = k1 * d2 - k0 * h2 - n2
         d0, d1, d2 = d0 + a0 * dt, d1 + a1 * dt, d2 + a2 * dt
-        self._h = (h0 + d0 * dt, h1 + d1 * dt, h2 + d2 * dt)
+        h = self._h = (h0 + d0 * dt, h1 + d1 * dt, h2 + d2 * dt)
         self._h_dot = (d0, d1, d2)
+        self._hedged = bool(h[0] or h[1] or h[2] or d0 or d1 or d2)  # any(h) or any(h')
         self._h_ddot = (a0, a1, a2)
         self._nu_h = (n0, n1, n2)
 
@@ -381,25 +409,33 @@ class CommandAugmentation:
     ) -> tuple[tuple[float, float, float], ...]:  # fmt: skip
         """:meth:`update` in plain floats (the per-step path): the signals of
         :class:`Signals` one by one (rad, rad/s, g, psf, ft/s); returns (x, x_c, x_c', x_c'')
-        as 3-tuples and leaves ``T`` in ``self.t`` and its trigonometry in ``self.trig``."""
+        as 3-tuples and leaves ``T`` in ``self.t_rows`` and its trigonometry in ``self.trig``."""
         cfg = self.config
         dt = cfg.dt_s
-        x = (phi, theta, self._unwrap(psi))
+        if self.started:  # psi unwrapped along the episode (_unwrap, inline)
+            d = psi - self.psi_prev
+            if d > math.pi:
+                self.psi_turns -= 2.0 * math.pi
+            elif d < -math.pi:
+                self.psi_turns += 2.0 * math.pi
+        self.psi_prev = psi
+        x = (phi, theta, psi + self.psi_turns)
         sp, cp = math.sin(phi), math.cos(phi)
         tt, ct = math.tan(theta), math.cos(theta)
         self.trig = (sp, cp, math.sin(theta), ct, tt)
-        t = self.t = np.array(_rate_rows(sp, cp, tt, ct)).reshape(3, 3)
+        rows = self.t_rows = _rate_rows(sp, cp, tt, ct)
+        _, t01, t02, _, t11, t12, _, t21, t22 = rows
         if not self.started:
             self.started = True
             self._x_c = x
-            self._xdot_c = tuple(t.dot(np.array((p, q, r))).tolist())
+            self._xdot_c = (p + t01 * q + t02 * r, t11 * q + t12 * r, t21 * q + t22 * r)  # T w
             self.nz_m = nz
             self.nz_d = nz
             self._omega_cf = (p, q, r)
-        v = max(vt_fps, 50.0)
+        v = 50.0 if 50.0 > vt_fps else vt_fps  # max(vt_fps, 50.0)
         # Outer loop: AOA limiter, nz reference model and PI, coordination, rate prefilter.
         nz_max, z_alpha = self.lift.nz_limit_and_z_alpha(cfg.alpha_limit_deg, alpha, mach, qbar_psf)
-        nz_cmd = min(nz_cmd, nz_max)
+        nz_cmd = nz_max if nz_max < nz_cmd else nz_cmd  # min(nz_cmd, nz_max)
         nz_dot_m = (nz_cmd - self.nz_m) / self.tau_nz
         self.nz_m += nz_dot_m * dt
         self.nz_d += (self.nz_m - self.nz_d) * dt / self._nz_den
@@ -411,7 +447,8 @@ class CommandAugmentation:
             + nz_dot_m / z_alpha
             + (2.0 * w * e_nz + w * w * self.nz_int) / z_alpha
         )
-        ca = max(math.cos(alpha), 0.2)
+        ca = math.cos(alpha)
+        ca = 0.2 if 0.2 > ca else ca  # max(cos(alpha), 0.2)
         r_c = p * math.tan(alpha) + G_FPS2 * ct * sp / (v * ca) + cfg.beta_gain * beta
         self._omega_c = (p_cmd, q_c, r_c)
         (f0, f1, f2), (k0, k1, k2) = self._omega_cf, self._rate_den
@@ -419,7 +456,7 @@ class CommandAugmentation:
         f1 += (q_c - f1) * dt / k1
         f2 += (r_c - f2) * dt / k2
         self._omega_cf = (f0, f1, f2)
-        xd0, xd1, xd2 = t.dot(np.array((f0, f1, f2))).tolist()
+        xd0, xd1, xd2 = f0 + t01 * f1 + t02 * f2, t11 * f1 + t12 * f2, t21 * f1 + t22 * f2
         (p0, p1, p2), (a0, a1, a2) = self._xdot_c, self._xddot_c
         k = self._xddot_den
         a0 += ((xd0 - p0) / dt - a0) * dt / k
@@ -429,9 +466,9 @@ class CommandAugmentation:
         xddot_c = self._xddot_c = (a0, a1, a2)
         c0, c1, c2 = self._x_c
         x_c = self._x_c = (c0 + xd0 * dt, c1 + xd1 * dt, c2 + xd2 * dt)
-        h, hd = self._h, self._h_dot
-        if not (any(h) or any(hd)):
+        if not self._hedged:
             return x, x_c, xdot_c, xddot_c
+        h, hd = self._h, self._h_dot
         # The hedge enters through its states only: feeding h'' (which holds this step's
         # shortfall) straight into the acceleration command closes an algebraic loop of gain
         # about -1 per step that oscillates between the surface limits and diverges.

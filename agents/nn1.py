@@ -49,8 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.basis import gaussian_rbf_2d
-from agents.nn2 import neighbour_widths
+from agents.basis import gaussian_exponent_coeffs, gaussian_rbf_2d
+from agents.nn2 import MACH_ORIGIN, neighbour_widths
 from nnfc_gym.plant import F18Model, flight_condition
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
@@ -62,6 +62,9 @@ NOMINAL_MODEL_MACH = 0.3
 """Mach at which the nominal training model is evaluated: at and below it every Mach table of
 the aircraft XML is exactly 1 (lift, control effectiveness) or 0 (wave drag, AC shift)."""
 FORMAT_VERSION = 1
+ALPHA_ORIGIN_DEG = 10.0
+"""Angle of attack about which the per-step path expands the units' exponents (with
+:data:`agents.nn2.MACH_ORIGIN`; see :func:`agents.basis.gaussian_exponent_coeffs`)."""
 
 
 @dataclass(frozen=True)
@@ -134,15 +137,27 @@ class NN1:
         self._centres, self._widths = self.config.centres()
         self._inv_h = 1.0 / self.config.altitude_scale_ft
         self._inv_c = 1.0 / np.array(self.config.coeff_scales)
-        # The per-step path: the units are a grid (alpha major, Mach minor), so the scaled
-        # distances are computed on its 7 + 7 axis values and combined in an outer sum.
-        na, nm = len(self.config.alpha_centres_deg), len(self.config.mach_centres)
-        c, w = self._centres.reshape(na, nm, 2), self._widths.reshape(na, nm, 2)
-        self._alpha_cw = tuple(zip(c[:, 0, 0].tolist(), w[:, 0, 0].tolist(), strict=True))
-        self._mach_cw = tuple(zip(c[0, :, 1].tolist(), w[0, :, 1].tolist(), strict=True))
-        self._phi = np.ones(na * nm + 1)  # the units and the constant one
-        self._phi_grid = self._phi[:-1].reshape(na, nm)
         self._inv_c_t = tuple(self._inv_c.tolist())
+        # The per-step path: every unit's exponent as a quadratic in the offsets of alpha and
+        # Mach from ALPHA_ORIGIN_DEG and MACH_ORIGIN (gaussian_exponent_coeffs), so one product
+        # and one exp give all 49 units; a zero row gives the constant unit, exp(0) = 1.
+        self._origin = (ALPHA_ORIGIN_DEG, MACH_ORIGIN)
+        q = gaussian_exponent_coeffs(self._centres, self._widths, self._origin)
+        self._units_q = np.vstack([q, np.zeros(q.shape[1])])  # for (1, da, da^2, dm, dm^2)
+        self._units = np.ones(len(self._units_q))  # scratch
+        self._packed: tuple = (None, None, None, None)
+
+    def _pack(self) -> np.ndarray:
+        """Eqs. 26-28 weights stacked for the per-step path, (8 + 10 + 10, N + 1): one
+        matrix-vector product with the units gives, per output, the sigma-pi term weights
+        ``x . phi``, ``y . phi``, ``z . phi``. Repacked whenever ``x``, ``y`` or ``z`` is
+        replaced (not on in-place edits)."""
+        x, y, z, packed = self._packed
+        if x is self.x and y is self.y and z is self.z:
+            return packed
+        packed = np.vstack([self.x, self.y, self.z]).astype(float)
+        self._packed = (self.x, self.y, self.z, packed)
+        return packed
 
     def effective(
         self, *, alpha_deg, mach, altitude_ft, p_rad_s, q_rad_s, r_rad_s, c_required
@@ -177,24 +192,34 @@ class NN1:
     ) -> tuple[float, float, float]:  # fmt: skip
         """:meth:`deflections_one` with the required coefficients as floats; returns (left
         stab, right stab, rudder) in deg (Eqs. 26-28)."""
-        # phi_j = exp(-0.5 (da_j^2 + dm_j^2)) over the grid: the squared scaled distances on
-        # the two axes in floats, their outer sum, then numpy's exp (the batched path's).
-        da2 = [d * d for d in [(alpha_deg - c) / w for c, w in self._alpha_cw]]
-        dm2 = [d * d for d in [(mach - c) / w for c, w in self._mach_cw]]
-        grid = self._phi_grid
-        np.add.outer(da2, dm2, out=grid)
-        grid *= -0.5
-        np.exp(grid, out=grid)
-        phi = self._phi
+        da, dm = alpha_deg - ALPHA_ORIGIN_DEG, mach - MACH_ORIGIN
+        units = self._units
+        np.dot(self._units_q, (1.0, da, da * da, dm, dm * dm), out=units)
+        np.exp(units, out=units)
+        return self._deflections_from_units(
+            units, altitude_ft, p_rad_s, q_rad_s, r_rad_s, c_roll, c_pitch, c_yaw
+        )
+
+    def _deflections_from_units(
+        self, units: np.ndarray, altitude_ft: float, p_rad_s: float, q_rad_s: float,
+        r_rad_s: float, c_roll: float, c_pitch: float, c_yaw: float,
+    ) -> tuple[float, float, float]:  # fmt: skip
+        """:meth:`deflections_values` with the units ``phi_j(alpha, M)`` and the constant unit
+        (N + 1,) already evaluated, e.g. together with other Gaussians in one numpy pass."""
+        t = self._pack().dot(units).tolist()  # x.phi (8), y.phi (10), z.phi (10)
         h = altitude_ft * self._inv_h
         k0, k1, k2 = self._inv_c_t
-        cl, cmq, cn = c_roll * k0, c_pitch * k1, c_yaw * k2
+        cl, cm, cn = c_roll * k0, c_pitch * k1, c_yaw * k2
         q, p, r = q_rad_s, p_rad_s, r_rad_s
-        lon = np.array((1.0, h, q, cmq, h * cmq, q * q, q * cmq, cmq * cmq))
-        lat = np.array((1.0, h, p, r, cl, cn, h * p, h * r, h * cl, h * cn))
-        de = float(lon.dot(self.x.dot(phi)))
-        dt = float(lat.dot(self.y.dot(phi)))
-        dr = float(lat.dot(self.z.dot(phi)))
+        # Eq. 26: (1, h, Q, C_M, h C_M, Q^2, Q C_M, C_M^2) . x phi
+        de = (t[0] + h * t[1] + q * t[2] + cm * t[3] + h * cm * t[4] + q * q * t[5]
+              + q * cm * t[6] + cm * cm * t[7])  # fmt: skip
+        # Eqs. 27-28: (1, h, P, R, C_L, C_N, h P, h R, h C_L, h C_N) . (y phi, z phi)
+        hp, hr, hl, hn = h * p, h * r, h * cl, h * cn
+        dt = (t[8] + h * t[9] + p * t[10] + r * t[11] + cl * t[12] + cn * t[13] + hp * t[14]
+              + hr * t[15] + hl * t[16] + hn * t[17])  # fmt: skip
+        dr = (t[18] + h * t[19] + p * t[20] + r * t[21] + cl * t[22] + cn * t[23] + hp * t[24]
+              + hr * t[25] + hl * t[26] + hn * t[27])  # fmt: skip
         return de + dt, de - dt, dr
 
     def deflections(self, **kw) -> np.ndarray:

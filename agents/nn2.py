@@ -40,11 +40,12 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from agents.basis import gaussian_rbf, monomials, sigma_pi
+from agents.basis import gaussian_exponent_coeffs, gaussian_rbf, monomials, sigma_pi
 
 __all__ = [
     "CHANNELS",
     "MACH_CENTRES",
+    "MACH_ORIGIN",
     "NN2",
     "FixedPointResult",
     "NN2Config",
@@ -64,6 +65,10 @@ __all__ = [
 ]
 
 CHANNELS = ("phi", "theta", "psi")
+MACH_ORIGIN = 1.0
+"""Mach about which the per-step path expands the Gaussians' exponents (see
+:func:`agents.basis.gaussian_exponent_coeffs`): within 2e-13 relative of the direct
+evaluation over Mach 0.2-1.8 (tested)."""
 
 # 21 Mach centres over 0.3-1.6, denser in the transonic band (Sec. III.C): spacing 0.10 at low
 # Mach grading to 0.05 at 0.80-0.90, 0.03 in 0.94-1.06, 0.04-0.05 up to 1.15 and 0.07-0.10 above.
@@ -629,8 +634,6 @@ class NN2:
         n_l, n_m = cfg.alpha_max_power + 1, cfg.altitude_max_power + 1
         self._l_exp = np.repeat(np.arange(n_l), n_m)  # (l, m) of the alpha^l h^m terms, m fastest
         self._m_exp = np.tile(np.arange(n_m), n_l)
-        n_u = cfg.u_max_power + 1  # the same exponents, each repeated per power of u
-        self._l_exp_u, self._m_exp_u = np.repeat(self._l_exp, n_u), np.repeat(self._m_exp, n_u)
         self._inv_h = 1.0 / cfg.altitude_scale_ft
         self._u_scale = cfg.u_scale_array
         self._inv_u = 1.0 / self._u_scale
@@ -642,26 +645,54 @@ class NN2:
         self._p_key: Any = None
         self._p: tuple[np.ndarray, ...] = _p_entries(np.ones(3), np.ones(3))
         self._p_gains: tuple[Any, Any] = (None, None)
-        self._p_values: tuple[list[float], list[float]] = ([], [])
+        self._p_values: tuple[tuple[float, ...], tuple[float, ...]] = ((), ())
         self._sigma: float | np.ndarray = np.array(cfg.sigma) if any(cfg.sigma) else 0.0
         self._w_max = None if cfg.w_max is None else np.array(cfg.w_max)
         # Plain Eq. 31 (no dead zone, e-modification or projection): the in-place update path.
         self._plain = not (self._dead_zone_on or any(cfg.sigma) or cfg.w_max is not None)
+        # The per-step path (output_values, update_values) keeps all 21 Mach Gaussians, so the
+        # forward pass and the Eq. 31 update are the full ones. (Restricting both to the rows
+        # with phi_k >= 1e-16 would not pay: the wide low- and high-Mach Gaussians stay active
+        # while the narrow transonic ones drop out, so that set is not contiguous, and on the
+        # high-g turn it still spans 19-21 of the 21 rows.)
+        nb, n_u = cfg.n_base, cfg.u_max_power + 1
+        self._n_u = n_u
+        self._paper_powers = cfg.alpha_max_power == 4 and cfg.altitude_max_power == 1
+        self._fp_settings = (cfg.fixed_point_iterations, cfg.fixed_point_tol)
+        # phi_k(M) = exp(Q @ (1, dM, dM^2)), dM = M - MACH_ORIGIN (gaussian_exponent_coeffs)
+        self._mach_origin = MACH_ORIGIN
+        self._phi_q = gaussian_exponent_coeffs(self._centres, self._widths, MACH_ORIGIN)
+        self._phi_col = np.empty((cfg.n_mach, 1))  # phi_k(M) as a column (scratch)
+        self._phi_flat = self._phi_col.reshape(-1)
+        # X (3, 3 nb) is block diagonal, X[i, i nb + b] = base[b]: then X @ W.reshape(3 nb, n_u)
+        # is every channel's cubic coefficients (Eq. 30) and X^T @ C the rank-one update
+        # base (x) C_i of each channel (Eq. 31), each one BLAS product. X is a view of a
+        # (3, 4 nb) buffer whose first nb columns are exactly its diagonal blocks (so those are
+        # written in one assignment).
+        buf = np.zeros(12 * nb)
+        self._x = buf[: 9 * nb].reshape(3, 3 * nb)
+        self._x_t = self._x.T
+        self._x_blocks = buf.reshape(3, 4 * nb)[:, :nb]
+        self._base_2d = np.empty((cfg.n_mach, n_l * n_m))  # the base, k-major (scratch)
+        self._base_view = self._base_2d.reshape(nb)
+        self._c = np.empty((3, n_u))  # the update's C (scratch)
+        self._c_flat = self._c.reshape(3 * n_u)
+        self._w_step = np.empty((3 * nb, n_u))  # dt * w' of one step, rows (channel, base)
+        self._w_step_flat = self._w_step.reshape(3, cfg.n_basis)
         self.weights = np.zeros((3, cfg.n_basis))
-        self._w3 = tuple(self.weights.reshape(3, cfg.n_base, cfg.u_max_power + 1))  # views
-        self._w_dot = np.empty_like(self.weights)  # scratch for the update, (3, 840)
+        self._w_src: np.ndarray | None = None  # the weights array self._w2 views
+        self._w2: np.ndarray | None = None
         self.reset()
 
     def reset(self) -> None:
         """Zero the weights and all diagnostics (start of an episode)."""
         self.weights[...] = 0.0
         zero = (0.0, 0.0, 0.0)
-        self._u_ad = self._u = self._s = self._e = self._e_dot = zero
+        self._u_ad = self._u = self._s = self._e = self._e_dot = self._un = zero
         self._converged = (True, True, True)
         self._e_norm: np.ndarray | None = None
-        self._base: np.ndarray | None = None
-        self._un_pow: np.ndarray | None = None
-        self._base_u: np.ndarray | None = None
+        self._x[...] = 0.0
+        self._base_2d[...] = 0.0
         self._fp: tuple = ()  # _newton_channel's results per channel
 
     u_ad = property(lambda self: np.array(self._u_ad, dtype=float), doc="Last u_ad (3,).")
@@ -712,28 +743,59 @@ class NN2:
         }
         return self.u_ad, self._beta(), info
 
+    def _alpha_h_terms(self, alpha_rad: float, hn: float) -> list[float]:
+        """The ``alpha^l hn^m`` sigma-pi terms (m fastest) by repeated products (Eq. 30)."""
+        cfg = self.config
+        ap = [1.0]
+        for _ in range(cfg.alpha_max_power):
+            ap.append(ap[-1] * alpha_rad)
+        hp = [1.0]
+        for _ in range(cfg.altitude_max_power):
+            hp.append(hp[-1] * hn)
+        return [a * h for a in ap for h in hp]
+
     def output_values(
         self, mach: float, alpha_rad: float, altitude_ft: float, v0: float, v1: float, v2: float
     ) -> tuple[tuple[float, float, float], tuple[bool, bool, bool]]:
         """:meth:`output` in plain floats (the per-step path): ``(u_ad, converged)`` as
-        3-tuples for ``v = (v0, v1, v2)``; ``beta`` is kept for :meth:`update_values`.
+        3-tuples for ``v = (v0, v1, v2)`` (rad/s^2); the base is kept for
+        :meth:`update_values`.
 
-        The coefficients of the cubic in ``u`` (Eq. 30) are ``base @ W_i`` in one matmul; the
-        Eq. 16 Newton solve runs per channel in floats (:func:`_newton_channel`)."""
-        cfg = self.config
-        # The base, each entry repeated per power of u (the layout of beta, for the update):
-        # the sigma-pi terms of nn2_base with the exponent tables repeated, then every n-th.
-        t = np.subtract(mach, self._centres)
-        phi = np.exp(t * t * self._neg_half_inv_w2)
-        ah = np.power(alpha_rad, self._l_exp_u) * np.power(altitude_ft * self._inv_h, self._m_exp_u)
-        base_u = self._base_u = (phi[:, None] * ah).ravel()
-        base = self._base = base_u[:: cfg.u_max_power + 1].copy()  # = self.base(...)
-        w0, w1, w2 = self._w3
-        if w0.base is not self.weights:  # the weights array was replaced (or is a view)
-            w0, w1, w2 = self._w3 = tuple(self.weights.reshape(3, cfg.n_base, -1))
-        # = u_polynomial_coeffs(weights, base) (the same vector-matrix products, channel-wise)
-        c0, c1, c2 = base.dot(w0).tolist(), base.dot(w1).tolist(), base.dot(w2).tolist()
-        n_iter, tol = cfg.fixed_point_iterations, cfg.fixed_point_tol
+        The base ``phi_k(M) alpha^l h^m`` (Eq. 30; all 21 Gaussians, see ``__init__``) is
+        written into the block-diagonal ``X``, every channel's cubic coefficients in ``u``
+        are ``X @ W`` in one product, and the Eq. 16 Newton solve runs per channel in floats
+        (:func:`_newton_channel`)."""
+        dm = mach - self._mach_origin  # phi_k = exp(-0.5 ((M - c_k) / w_k)^2), expanded
+        np.dot(self._phi_q, (1.0, dm, dm * dm), out=self._phi_flat)
+        phi = self._phi_col
+        np.exp(phi, out=phi)
+        return self._output_from_phi(phi, alpha_rad, altitude_ft, v0, v1, v2)
+
+    def _output_from_phi(
+        self, phi: np.ndarray, alpha_rad: float, altitude_ft: float, v0: float, v1: float,
+        v2: float,
+    ) -> tuple[tuple[float, float, float], tuple[bool, bool, bool]]:  # fmt: skip
+        """:meth:`output_values` with the Mach Gaussians ``phi`` (n_mach, 1) already evaluated
+        (``exp(self._phi_q @ (1, dM, dM^2))``), e.g. together with other Gaussians in one
+        numpy pass."""
+        hn = altitude_ft * self._inv_h
+        if self._paper_powers:  # the paper's alpha^0..4 h^0..1, unrolled
+            al2 = alpha_rad * alpha_rad
+            al3, al4 = al2 * alpha_rad, al2 * al2
+            ah: Any = (1.0, hn, alpha_rad, alpha_rad * hn, al2, al2 * hn, al3, al3 * hn, al4,
+                       al4 * hn)  # fmt: skip
+        else:
+            ah = self._alpha_h_terms(alpha_rad, hn)
+        np.multiply(phi, ah, out=self._base_2d)  # the base
+        self._x_blocks[...] = self._base_view  # ... in each channel's block of X
+        w = self.weights
+        if w is not self._w_src:  # the weights array was replaced
+            self._w_src = w
+            self._w2 = w.reshape(-1, self._n_u) if w.flags.c_contiguous else None
+        w2 = self._w2 if self._w2 is not None else w.reshape(-1, self._n_u)
+        # = u_polynomial_coeffs(weights, base) for the three channels
+        c0, c1, c2 = self._x.dot(w2).tolist()
+        n_iter, tol = self._fp_settings
         (k0, k1, k2), (a0, a1, a2) = self._inv_u_t, self._u_ad
         r0 = _newton_channel(c0, v0, k0, a0, n_iter, tol)
         r1 = _newton_channel(c1, v1, k1, a1, n_iter, tol)
@@ -742,13 +804,13 @@ class NN2:
         u_ad = self._u_ad = (r0[0], r1[0], r2[0])
         conv = self._converged = (r0[2], r1[2], r2[2])
         u0, u1, u2 = self._u = (v0 - u_ad[0], v1 - u_ad[1], v2 - u_ad[2])
-        # = monomials(u / u_scale, u_max_power)
-        self._un_pow = np.array((u0 * k0, u1 * k1, u2 * k2))[:, None] ** self._u_exps
+        self._un = (u0 * k0, u1 * k1, u2 * k2)  # u / u_scale
         return u_ad, conv
 
     def _beta(self) -> np.ndarray:
         """The basis ``beta`` (3, 840) of the last output: ``base (x) un^n`` (Eq. 30)."""
-        return np.einsum("b,cn->cbn", self._base, self._un_pow).reshape(3, -1)
+        un_pow = np.array(self._un)[:, None] ** self._u_exps  # = monomials(un, u_max_power)
+        return np.einsum("b,cn->cbn", self._base_view, un_pow).reshape(3, -1)
 
     def update(
         self,
@@ -797,30 +859,39 @@ class NN2:
         kd: np.ndarray,
     ) -> None:
         """:meth:`update` with the ``beta`` of the last :meth:`output_values` and the errors
-        as 3-tuples (the per-step path). Plain Eq. 31 runs in place on the weights, with the
-        operations of :func:`adaptation_rate` in the same order; the options take
-        :meth:`update`."""
+        ``e`` [rad], ``e_dot`` [rad/s] as 3-tuples (the per-step path). Plain Eq. 31 (with
+        Eq. 32) is one product per step (``X^T C``, see ``__init__``) added in place to the
+        weights; the options take :meth:`update`. ``P`` (Eq. 24) is cached while ``kp`` and
+        ``kd`` are the same read-only arrays."""
         if not self._plain:
             self.update(dt_s, np.array(e), np.array(e_dot), self._beta(), kp, kd)
             return
-        if kp is not self._p_gains[0] or kd is not self._p_gains[1] or kp.flags.writeable:
+        if (
+            kp is not self._p_gains[0]
+            or kd is not self._p_gains[1]
+            or kp.flags.writeable
+            or kd.flags.writeable
+        ):
             _, p12, p22 = self._p_cached(kp, kd)
             self._p_gains = (kp, kd)
-            self._p_values = (p12.tolist(), p22.tolist())
+            self._p_values = (tuple(p12.tolist()), tuple(p22.tolist()))
         (p0, p1, p2), (q0, q1, q2) = self._p_values
         g0, g1, g2 = self.config.gamma
         s0, s1, s2 = self._s = (p0 * e[0] + q0 * e_dot[0], p1 * e[1] + q1 * e_dot[1],
                                 p2 * e[2] + q2 * e_dot[2])  # fmt: skip
-        # beta = base (x) un^n laid out flat (base repeated per power, powers tiled per base
-        # entry), so that every product runs over contiguous rows of 840
-        w_dot = np.multiply(
-            self._base_u,
-            self._un_pow.repeat(self.config.n_base, axis=0).reshape(3, -1),
-            out=self._w_dot,
-        )
-        w_dot *= np.array(((-(g0 * s0),), (-(g1 * s1),), (-(g2 * s2),)))
-        w_dot *= dt_s
-        self.weights += w_dot
+        # dt * w'_i = base (x) C_i with C_i = -gamma_i s_i dt un_i^n (Eq. 31, explicit Euler)
+        g0, g1, g2 = -(g0 * s0) * dt_s, -(g1 * s1) * dt_s, -(g2 * s2) * dt_s
+        u0, u1, u2 = self._un
+        if self._n_u == 4:  # the paper's cubic in u, unrolled
+            v0, v1, v2 = g0 * u0 * u0, g1 * u1 * u1, g2 * u2 * u2
+            self._c_flat[:] = (g0, g0 * u0, v0, v0 * u0, g1, g1 * u1, v1, v1 * u1,
+                               g2, g2 * u2, v2, v2 * u2)  # fmt: skip
+        else:
+            self._c_flat[:] = [g * u**n for g, u in ((g0, u0), (g1, u1), (g2, u2))
+                               for n in range(self._n_u)]  # fmt: skip
+        np.dot(self._x_t, self._c, out=self._w_step)
+        w = self.weights
+        np.add(w, self._w_step_flat, out=w)
         self._e, self._e_dot, self._e_norm = e, e_dot, None
 
     def _p_cached(self, kp: ArrayLike, kd: ArrayLike) -> tuple[np.ndarray, ...]:

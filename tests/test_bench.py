@@ -423,3 +423,25 @@ def test_paper_report_verdicts_follow_the_numbers():
         "partly",  # c: overshoot 20 %
         "does not hold",  # d: departed
     ]
+
+
+def test_baselines_table_counts_departures_and_takes_the_median_cost():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "baselines_table", REPO / "tools/baselines_table.py"
+    )
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    runs = [
+        _entry("a", "high-g-turn", rms_p_error_roll_deg_s=1.1, policy_us_per_step=10.0),
+        _entry("a", "roll-doublet", stable=False, policy_us_per_step=30.0),
+        _entry("a", "turbulence", rms_nz_error_g=0.5, policy_us_per_step=20.0),
+        _entry("b", "high-g-turn", policy_us_per_step=5.0),
+    ]
+    lines = mod.table({"meta": {}, "runs": runs}).splitlines()
+    assert len(lines) == 4 and lines[0].startswith("| agent | stable runs |")
+    a = [c.strip() for c in lines[2].split("|")[1:-1]]
+    assert a[0] == "a" and a[1] == "2/3" and a[2] == "1.1" and a[9] == "0.5"
+    assert a[10] == "20" and a[11] == "roll-doublet (nz_limit)"
+    assert lines[3].split("|")[-2].strip() == "-"

@@ -8,6 +8,7 @@ import pytest
 
 import agents
 import nnfc_gym  # noqa: F401  (registers the env)
+from agents.basis import gaussian_exponent_coeffs, gaussian_rbf
 from agents.cas import (
     G_FPS2,
     CASConfig,
@@ -21,8 +22,9 @@ from agents.cas import (
     euler_rate_matrix_dot,
     reference_time_constant,
 )
+from agents.fl_policy import ControlDerivativeTable, _required_coefficients, thrust_function
 from agents.gains import AttitudeLoopGains
-from agents.nn1 import NN1
+from agents.nn1 import NN1, rbf_units
 from agents.nn2 import (
     NN2,
     NN2Config,
@@ -59,6 +61,72 @@ def test_euler_kinematics_values_match_the_matrices():
         _close(
             body_accel_values(*a, sp, cp, st, ct), body_accel_from_euler_accel(xddot, w, phi, theta)
         )
+
+
+def test_required_coefficients_match_the_model():
+    model = F18Model()
+    j = tuple(model.inertia_slug_ft2.ravel().tolist())
+    arm = model.nozzles_from_cg_ft.mean(axis=0)
+    ref = np.array([model.span_ft, model.chord_ft, model.span_ft]) * model.wing_area_ft2
+    for _ in range(200):
+        phi, theta = RNG.uniform(-3.0, 3.0), RNG.uniform(-1.4, 1.4)
+        w, xddot = RNG.uniform(-1.0, 1.0, 3), RNG.uniform(-3.0, 3.0, 3)
+        qbar, thrust = RNG.uniform(50.0, 2000.0), RNG.uniform(0.0, 40000.0)
+        sp, cp, st, ct = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+        xdot = euler_rate_matrix(phi, theta) @ w
+        tw = euler_rate_matrix_dot(phi, theta, xdot[0], xdot[1]) @ w
+        jw = model.inertia_slug_ft2 @ w
+        p, q, r = w
+        bias = (
+            q * jw[2] - r * jw[1],
+            r * jw[0] - p * jw[2] - arm[2] * thrust,
+            p * jw[1] - q * jw[0] + arm[1] * thrust,
+        )
+        got = _required_coefficients(
+            tuple(xddot), tuple(tw), (sp, cp, st, ct, math.tan(theta)), j, bias,
+            tuple((qbar * ref).tolist()),
+        )  # fmt: skip
+        wdot = body_accel_from_euler_accel(xddot, w, phi, theta)
+        want = model.required_moment_coefficients(wdot, p, q, r, qbar, thrust)
+        # relative to the largest coefficient: each is a difference of large moments (lbf ft)
+        np.testing.assert_allclose(got, want, rtol=TOL, atol=TOL * np.abs(want).max())
+
+
+def test_engine_and_control_tables_in_floats_match_the_arrays():
+    model = F18Model()
+    table = ControlDerivativeTable(model)
+    for _ in range(500):
+        mach, h, throttle = RNG.uniform(-0.1, 1.8), RNG.uniform(-1000.0, 60000.0), RNG.random()
+        got = thrust_function(model, throttle)(mach, h)
+        _close(got, float(model.thrust_lbf(mach, h, throttle)))
+        alpha = RNG.uniform(-20.0, 45.0)
+        np.testing.assert_array_equal(np.reshape(table.b_values(alpha, mach), (3, 3)),
+                                      table.b(alpha, mach))  # fmt: skip
+
+
+def test_expanded_gaussian_exponents_match_the_direct_evaluation():
+    cfg = NN2Config()
+    net = NN1.load()
+    nn2 = NN2(cfg)
+    policy = agents.make("nn1+nn2")
+    q, g, phi2, units1, (alpha0, mach0), _, _ = policy._gaussians
+    for _ in range(500):
+        mach, alpha_deg = RNG.uniform(0.2, 1.8), RNG.uniform(-15.0, 40.0)
+        want2 = gaussian_rbf(mach, cfg.centres_array, cfg.widths_array)
+        want1 = rbf_units(alpha_deg, mach, net._centres, net._widths)
+        dm, da = mach - mach0, alpha_deg - alpha0
+        got = np.exp(gaussian_exponent_coeffs(cfg.centres_array, cfg.widths_array, 1.0)
+                     @ [1.0, dm, dm * dm])  # fmt: skip
+        _close(got, want2, 2e-13)
+        got = np.exp(gaussian_exponent_coeffs(net._centres, net._widths, (10.0, 1.0))
+                     @ [1.0, da, da * da, dm, dm * dm])  # fmt: skip
+        _close(got, want1[:-1], 2e-13)
+        np.dot(q, (1.0, dm, dm * dm, da, da * da), out=g)  # the policy's shared pass
+        np.exp(g, out=g)
+        _close(phi2[:, 0], want2, 2e-13)
+        _close(units1, want1, 2e-13)
+        nn2.output_values(mach, math.radians(alpha_deg), 20000.0, 0.1, 0.2, 0.3)
+        _close(nn2._phi_flat, want2, 2e-13)
 
 
 def test_lift_lookup_matches_interp2_scalar():
