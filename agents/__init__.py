@@ -11,7 +11,9 @@ descriptions.
   (low-speed) model instead of the plant's (:mod:`agents.nn1`): an inverse with a real
   modelling error, the case NN2 is designed for;
 - ``ndi``: the same CAS with the exact inversion of the plant model each step (the paper's
-  near-exact reference);
+  near-exact reference); ``ndi+nn2`` adds NN2 on top (a diagnostic: with no model error left,
+  what NN2 still adapts to is what the static inversion leaves out, the actuator lag and the
+  alpha-dot terms);
 - ``gain-scheduled``: a classical linear CAS (LQR with integral action designed on JSBSim
   linearizations over a Mach x altitude grid, gains interpolated), :mod:`agents.gain_scheduled`.
 
@@ -35,6 +37,7 @@ _DESCRIPTIONS = {
     "error for NN2 to cancel)",
     "nn1-nominal": "nn1 with NN1 trained on the nominal low-speed model (NN2 off)",
     "ndi": "the same CAS with the exact model inversion each step (the paper's reference)",
+    "ndi+nn2": "ndi with NN2 adapting on top (diagnostic: what NN2 adds with no model error)",
     "gain-scheduled": "classical CAS: LQR with integral action on JSBSim linearizations, "
     "gains scheduled in Mach and altitude",
     "ppo": "Stable-Baselines3 PPO trained on rl-train (needs the rl extra)",
@@ -94,6 +97,7 @@ _REGISTRY: dict[str, Callable[..., Policy]] = {
     "nn1-nominal+nn2": _feedback_linearizing("nn1-nominal+nn2", "nn1", True, nominal=True),
     "nn1-nominal": _feedback_linearizing("nn1-nominal", "nn1", False, nominal=True),
     "ndi": _feedback_linearizing("ndi", "exact", False),
+    "ndi+nn2": _feedback_linearizing("ndi+nn2", "exact", True),
     "gain-scheduled": _gain_scheduled,
     "ppo": _learned("ppo"),
     "sac": _learned("sac"),

@@ -27,7 +27,7 @@ __all__ = ["PAPER_FIGURES", "PAPER_FULL", "PAPER_QUICK", "main"]
 
 PAPER_AGENTS = ("nn1", "nn1+nn2", "ndi", "nn1-nominal", "nn1-nominal+nn2")
 PAPER_FULL: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("high-g-turn-grid", PAPER_AGENTS),  # Figs. 8-9
+    ("high-g-turn-grid", (*PAPER_AGENTS, "ndi+nn2")),  # Figs. 8-9 (+ the floor)
     ("high-g-turn", PAPER_AGENTS),  # Fig. 10
     ("high-g-turn-outside", PAPER_AGENTS),  # Fig. 11
     ("left-stab-loss-30", PAPER_AGENTS),  # Fig. 12

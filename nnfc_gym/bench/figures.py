@@ -28,6 +28,7 @@ _COLOURS = {
     "ndi": "tab:green",
     "nn1-nominal": "tab:orange",
     "nn1-nominal+nn2": "tab:purple",
+    "ndi+nn2": "tab:olive",
 }
 _OTHER = ("tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
 _EXACT_AGENTS = ("ndi",)

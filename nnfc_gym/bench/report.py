@@ -230,6 +230,9 @@ def _combine(verdicts: Sequence[str]) -> str:
     return "partly"
 
 
+FLOOR_AGENT = "ndi+nn2"
+"""Exact inversion with NN2 on top: its inversion error is NN2's own departure from the static
+inverse (actuator lag, alpha-dot), the floor an NN1+NN2 pair can reach on this metric."""
 NN1_PAIRS: tuple[tuple[str, str, str], ...] = (
     ("nn1", "nn1+nn2", "NN1 trained on the plant's own model"),
     ("nn1-nominal", "nn1-nominal+nn2", "NN1 trained on the nominal (low-speed) model"),
@@ -237,6 +240,14 @@ NN1_PAIRS: tuple[tuple[str, str, str], ...] = (
 """(NN1 alone, NN1+NN2, what that NN1 is) pairs the grid and outside claims are scored on."""
 RATIO_TARGET = 5.0
 """Inversion-error ratio NN1 / NN1+NN2 a grid member needs to support claim (a)."""
+
+
+def _floor_cell(runs: _Runs, sid: str) -> str:
+    m = runs.m(FLOOR_AGENT, sid)
+    if m is None:
+        return " - |"
+    v = m["rms_left_stab_inversion_error_deg"]
+    return f" {_fmt(v)} |" if m["stable"] else f" {_fmt(v)} ({_stab(m)}) |"
 
 
 def _claim_grid(
@@ -268,10 +279,11 @@ def _claim_grid(
     if not ids:
         out.append("Not measured: the grid was not run for these agents (`--quick`).")
         return "not measured", out
+    floor = any(runs.m(FLOOR_AGENT, sid) is not None for sid in ids)
     out += [
         f"| member | M0 | h0 (ft) | {base} RMS (deg) | {base} run | {adapted} RMS (deg) | "
-        f"{adapted} run | ratio | max Mach |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        f"{adapted} run | ratio | max Mach |" + (f" {FLOOR_AGENT} RMS (deg) |" if floor else ""),
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |" + (" --- |" if floor else ""),
     ]
     n_target = n_order = n_lower = 0
     for sid in ids:
@@ -289,6 +301,7 @@ def _claim_grid(
             f"| `{sid}` | {_fmt(ini.get('mach'))} | {_fmt(ini.get('altitude_ft'))} | "
             f"{_fmt(ra)} | {_stab(a)} | {_fmt(rb)} | {_stab(b)} | {_fmt(ratio)} | "
             f"{_fmt(None if a is None else a['max_mach'])} |"
+            + (_floor_cell(runs, sid) if floor else "")
         )
     n = len(ids)
     if n_target == n:
