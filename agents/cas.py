@@ -34,7 +34,6 @@ coefficients the surfaces must produce; an inverse (NN1 or exact) turns those in
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,7 +41,7 @@ import numpy as np
 from agents.gains import AttitudeLoopGains, first_order_time_constant
 from nnfc_gym.plant import F18Model, flight_condition
 from nnfc_gym.plant.atmosphere import sound_speed_fps
-from nnfc_gym.plant.xmlfunc import interp2_scalar
+from nnfc_gym.plant.xmlfunc import bracket, interp2_scalar
 
 G_FPS2 = 32.174049
 D2R = math.pi / 180.0
@@ -262,37 +261,15 @@ class LiftSlopeTable:
         """``(nz_at_alpha(alpha_limit_deg, ...), z_alpha(alpha_rad, ...))`` in one lookup: the
         arithmetic of :func:`interp2_scalar`, with the Mach interval found once per step and the
         alpha interval of ``alpha_limit_deg`` once per value."""
-        # min and max written out as comparisons (the same results, NaN included: max(a, b) is
-        # b if b > a else a); the per-step path
-        rp, cp = self._rows, self._cols
-        c0, c1, jmax = cp[0], cp[-1], len(cp) - 2
-        c = c0 if c0 > mach else mach
-        c = c1 if c1 < c else c
-        j = bisect_right(cp, c) - 1
-        j = 0 if 0 > j else j
-        j = jmax if jmax < j else j
-        fc = (c - cp[j]) / (cp[j + 1] - cp[j])
+        j, fc = bracket(self._cols, mach)
         lim = self._limit_row
         if lim[0] != alpha_limit_deg:  # the alpha interval of the limit, found once
-            r = min(max(alpha_limit_deg, rp[0]), rp[-1])
-            i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
-            lim = self._limit_row = (
-                alpha_limit_deg,
-                (r - rp[i]) / (rp[i + 1] - rp[i]),
-                self._cl[i],
-                self._cl[i + 1],
-            )
+            i, fr = bracket(self._rows, alpha_limit_deg)
+            lim = self._limit_row = (alpha_limit_deg, fr, self._cl[i], self._cl[i + 1])
         _, fr, d0, d1 = lim
         a = d0[j] + fc * (d0[j + 1] - d0[j])
         cl = a + fr * (d1[j] + fc * (d1[j + 1] - d1[j]) - a)
-        r0, r1, imax = rp[0], rp[-1], len(rp) - 2
-        r = math.degrees(alpha_rad)
-        r = r0 if r0 > r else r
-        r = r1 if r1 < r else r
-        i = bisect_right(rp, r) - 1
-        i = 0 if 0 > i else i
-        i = imax if imax < i else i
-        fr = (r - rp[i]) / (rp[i + 1] - rp[i])
+        i, fr = bracket(self._rows, math.degrees(alpha_rad))
         d0, d1 = self._data[i], self._data[i + 1]
         a = d0[j] + fc * (d0[j + 1] - d0[j])
         cla = a + fr * (d1[j] + fc * (d1[j + 1] - d1[j]) - a)

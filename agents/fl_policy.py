@@ -17,7 +17,6 @@ Figs. 8-9: with perfect inversion the applied deflections equal it).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -31,7 +30,6 @@ from agents.policy import StatefulPolicy
 from nnfc_gym.env import ACTION_SURFACES, OBS_FIELDS
 from nnfc_gym.plant import SURFACE_LIMITS_DEG, SURFACE_RATE_LIMITS_DEG_S, F18Model, flight_condition
 from nnfc_gym.plant.atmosphere import sound_speed_fps
-from nnfc_gym.plant.xmlfunc import Table, interp2_scalar
 
 _IDX = {name: i for i, name in enumerate(OBS_FIELDS)}
 _TRAVEL = np.array([SURFACE_LIMITS_DEG[s] for s in ACTION_SURFACES])
@@ -52,30 +50,6 @@ _MACH, _ALT, _QBAR = _IDX["mach"], _IDX["altitude_ft"], _IDX["qbar_psf"]
 _LS, _RS, _RUD = _ACT_IDX
 _TRAVEL_T = tuple(tuple(row) for row in _TRAVEL.tolist())
 _CENTER_T, _HALF_T = tuple(_CENTER.tolist()), tuple(_HALF.tolist())
-
-
-def thrust_function(model: F18Model, throttle: float) -> Callable[[float, float], float] | None:
-    """``model.thrust_lbf(mach, altitude_ft, throttle)`` (lbf) as a function of Mach and
-    altitude (ft) in plain floats, read from the model's engine tables: a 2-D maximum-thrust
-    table in (Mach, altitude) times a 1-D thrust fraction of the power lever (constant here).
-    None if the engine functions are not of that form (then use ``model.thrust_lbf``)."""
-    max_thrust = getattr(getattr(model, "_max_thrust", None), "evaluate", None)
-    fraction = getattr(getattr(model, "_thrust_fraction", None), "evaluate", None)
-    if not (
-        isinstance(max_thrust, Table)
-        and (max_thrust.row_var, max_thrust.col_var) == ("velocities/mach", "position/h-sl-ft")
-        and isinstance(fraction, Table)
-        and (fraction.row_var, fraction.col_var) == ("propulsion/pla-norm", None)
-    ):
-        return None
-    frac = float(fraction({"propulsion/pla-norm": np.asarray(throttle, dtype=float)}))
-    rows, cols = max_thrust.rows.tolist(), max_thrust.cols.tolist()
-    data = max_thrust.data.tolist()
-
-    def thrust(mach: float, altitude_ft: float) -> float:
-        return 2.0 * interp2_scalar(mach, altitude_ft, rows, cols, data) * frac
-
-    return thrust
 
 
 def _required_coefficients(
@@ -214,7 +188,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self._ref = tuple((np.array([m.span_ft, m.chord_ft, m.span_ft]) * m.wing_area_ft2).tolist())
         self._thrust_key = (math.nan, math.nan)
         self._thrust = 0.0
-        self._thrust_fn = thrust_function(m, self.config.cas.throttle)
+        self._thrust_fn = m.thrust_function(self.config.cas.throttle)
         self._gaussians = self._shared_gaussians()
         self.reset()
 
@@ -252,11 +226,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         more than 0.002 or 20 ft (it varies slowly; the table lookup is the costly part)."""
         km, kh = self._thrust_key
         if not (abs(mach - km) <= 0.002 and abs(altitude_ft - kh) <= 20.0):
-            if self._thrust_fn is not None:
-                self._thrust = self._thrust_fn(mach, altitude_ft)
-            else:
-                throttle = self.config.cas.throttle
-                self._thrust = float(self.model.thrust_lbf(mach, altitude_ft, throttle))
+            self._thrust = self._thrust_fn(mach, altitude_ft)
             self._thrust_key = (mach, altitude_ft)
         return self._thrust
 

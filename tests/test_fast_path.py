@@ -22,7 +22,7 @@ from agents.cas import (
     euler_rate_matrix_dot,
     reference_time_constant,
 )
-from agents.fl_policy import ControlDerivativeTable, _required_coefficients, thrust_function
+from agents.fl_policy import ControlDerivativeTable, _required_coefficients
 from agents.gains import AttitudeLoopGains
 from agents.nn1 import NN1, rbf_units
 from agents.nn2 import (
@@ -97,7 +97,7 @@ def test_engine_and_control_tables_in_floats_match_the_arrays():
     table = ControlDerivativeTable(model)
     for _ in range(500):
         mach, h, throttle = RNG.uniform(-0.1, 1.8), RNG.uniform(-1000.0, 60000.0), RNG.random()
-        got = thrust_function(model, throttle)(mach, h)
+        got = model.thrust_function(throttle)(mach, h)
         _close(got, float(model.thrust_lbf(mach, h, throttle)))
         alpha = RNG.uniform(-20.0, 45.0)
         np.testing.assert_array_equal(np.reshape(table.b_values(alpha, mach), (3, 3)),

@@ -13,6 +13,7 @@ Every input may be a scalar or an array; all broadcast together.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,7 +21,7 @@ import numpy as np
 
 from nnfc_gym.plant.atmosphere import flight_condition
 from nnfc_gym.plant.paths import AIRCRAFT_XML, ENGINES_XML
-from nnfc_gym.plant.xmlfunc import Function, parse_function
+from nnfc_gym.plant.xmlfunc import Function, Table, interp2_scalar, parse_function
 
 AXES_FORCE = ("DRAG", "SIDE", "LIFT")
 AXES_MOMENT = ("ROLL", "PITCH", "YAW")
@@ -201,6 +202,29 @@ class F18Model:
             "propulsion/pla-norm": np.asarray(pla_norm, dtype=float),
         }
         return 2.0 * self._max_thrust.evaluate(env) * self._thrust_fraction.evaluate(env)
+
+    def thrust_function(self, pla_norm: float) -> Callable[[float, float], float]:
+        """``thrust_lbf(mach, altitude_ft, pla_norm)`` (lbf) at a fixed power-lever position
+        as a function of Mach and altitude (ft) for one point at a time, in plain floats when
+        the engine functions are a (Mach, altitude) table times a power-lever table (as this
+        aircraft's are; otherwise through :meth:`thrust_lbf`)."""
+        max_thrust = getattr(self._max_thrust, "evaluate", None)
+        fraction = getattr(self._thrust_fraction, "evaluate", None)
+        if not (
+            isinstance(max_thrust, Table)
+            and (max_thrust.row_var, max_thrust.col_var) == ("velocities/mach", "position/h-sl-ft")
+            and isinstance(fraction, Table)
+            and (fraction.row_var, fraction.col_var) == ("propulsion/pla-norm", None)
+        ):
+            return lambda mach, altitude_ft: float(self.thrust_lbf(mach, altitude_ft, pla_norm))
+        frac = float(fraction({"propulsion/pla-norm": np.asarray(pla_norm, dtype=float)}))
+        rows, cols = max_thrust.rows.tolist(), max_thrust.cols.tolist()
+        data = max_thrust.data.tolist()
+
+        def thrust(mach: float, altitude_ft: float) -> float:
+            return 2.0 * interp2_scalar(mach, altitude_ft, rows, cols, data) * frac
+
+        return thrust
 
     def thrust_moment_lbf_ft(self, thrust_lbf) -> np.ndarray:
         """Moment about the CG (lbf ft, body axes) of a total thrust split evenly on both

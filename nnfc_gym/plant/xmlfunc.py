@@ -43,16 +43,20 @@ def interp2(
     return (d00 + fc * (d01 - d00)) * (1.0 - fr) + (d10 + fc * (d11 - d10)) * fr
 
 
+def bracket(grid, x: float) -> tuple[int, float]:
+    """Interval ``i`` of the sorted sequence ``grid`` holding ``x`` (clamped to its ends) and
+    the fraction of the way through it: the index arithmetic of :func:`interp2_scalar`."""
+    x = min(max(x, grid[0]), grid[-1])
+    i = min(max(bisect_right(grid, x) - 1, 0), len(grid) - 2)
+    return i, (x - grid[i]) / (grid[i + 1] - grid[i])
+
+
 def interp2_scalar(r: float, c: float, rp, cp, data) -> float:
     """:func:`interp2` for one point, in plain floats (``rp``, ``cp`` sorted sequences,
     ``data`` a nested sequence or 2-D array): for per-step use, an order of magnitude
     cheaper than the numpy path."""
-    r = min(max(r, rp[0]), rp[-1])
-    c = min(max(c, cp[0]), cp[-1])
-    i = min(max(bisect_right(rp, r) - 1, 0), len(rp) - 2)
-    j = min(max(bisect_right(cp, c) - 1, 0), len(cp) - 2)
-    fr = (r - rp[i]) / (rp[i + 1] - rp[i])
-    fc = (c - cp[j]) / (cp[j + 1] - cp[j])
+    i, fr = bracket(rp, r)
+    j, fc = bracket(cp, c)
     d0, d1 = data[i], data[i + 1]
     a = d0[j] + fc * (d0[j + 1] - d0[j])
     b = d1[j] + fc * (d1[j + 1] - d1[j])
