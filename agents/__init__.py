@@ -12,8 +12,8 @@ descriptions.
   modelling error, the case NN2 is designed for;
 - ``ndi``: the same CAS with the exact inversion of the plant model each step (the paper's
   near-exact reference); ``ndi+nn2`` adds NN2 on top (a diagnostic: with no model error left,
-  what NN2 still adapts to is what the static inversion leaves out, the actuator lag and the
-  alpha-dot terms);
+  what NN2 still does is its own response to the command steps, where the pseudo-control is
+  large: the floor of the inversion-error metric);
 - ``gain-scheduled``: a classical linear CAS (LQR with integral action designed on JSBSim
   linearizations over a Mach x altitude grid, gains interpolated), :mod:`agents.gain_scheduled`.
 

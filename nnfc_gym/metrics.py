@@ -19,11 +19,14 @@ import numpy as np
 from nnfc_gym.plant import SURFACE_RATE_LIMITS_DEG_S
 
 __all__ = [
+    "INNER_SETTLE_S",
+    "OUTER_SETTLE_S",
     "RewardConfig",
     "StepMetrics",
     "first_order_step_metrics",
     "reward_terms",
     "rms",
+    "settled_mask",
     "step_reward",
     "surface_rate_rms_deg_s",
     "surface_rates_deg_s",
@@ -145,6 +148,36 @@ def rms(x) -> float:
     if a.size == 0:
         return math.nan
     return float(np.sqrt(np.mean(a * a)))
+
+
+INNER_SETTLE_S = 0.8
+"""1 % settling time (s) the paper's inner attitude loops are designed for (Kim & Calise 1997,
+Sec. III.A: 0.8 s, damping 0.707): the settling allowance of the roll-rate error after a roll
+command step. A command step cannot be followed instantly; an RMS error over the whole command
+phase carries the designed rise as well as the tracking error."""
+OUTER_SETTLE_S = 2.4
+"""1 % settling time (s) of the paper's outer (nz) loop (Sec. III.A: first order, 2.4 s), the
+slower of the CAS's two time scales: the allowance after any command step before an error
+counts as persistent (the left-stabilator inversion error's ``settled`` RMS)."""
+
+
+def settled_mask(t_s, cmd, settle_s: float = INNER_SETTLE_S) -> np.ndarray:
+    """Boolean mask of the samples at least ``settle_s`` seconds after the last change of the
+    piecewise-constant ``cmd`` (1-D, sampled at the times ``t_s`` in s; the first sample counts
+    as a change). ``rms(err[settled_mask(t, cmd) & (cmd != 0)])`` is the tracking error of a
+    command phase once the designed response to its step has settled."""
+    t = np.asarray(t_s, dtype=float)
+    c = np.asarray(cmd, dtype=float)
+    if not (t.ndim == c.ndim == 1 and t.shape == c.shape):
+        raise ValueError(f"t_s and cmd must be 1-D of equal length, got {t.shape}, {c.shape}")
+    if not (math.isfinite(settle_s) and settle_s >= 0.0):
+        raise ValueError(f"settle_s must be finite and >= 0, got {settle_s!r}")
+    if t.size == 0:
+        return np.zeros(0, dtype=bool)
+    change = np.ones(t.size, dtype=bool)
+    change[1:] = c[1:] != c[:-1]
+    last_change = np.maximum.accumulate(np.where(change, np.arange(t.size), 0))
+    return t - t[last_change] >= settle_s
 
 
 def surface_rates_deg_s(surfaces_deg, dt_s: float) -> np.ndarray:

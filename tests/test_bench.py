@@ -351,6 +351,14 @@ def test_ctrl_c_keeps_finished_runs(tmp_path):
     _no_temp_files(out)
 
 
+def _inv(whole_deg: float, settled_deg: float) -> dict[str, float]:
+    """The two left-stabilator inversion-error metrics of a run (deg)."""
+    return {
+        "rms_left_stab_inversion_error_deg": whole_deg,
+        "rms_left_stab_inversion_error_settled_deg": settled_deg,
+    }
+
+
 def _entry(agent: str, scenario: str, grid: str | None = None, mach: float = 0.6, **metrics):
     m = dict.fromkeys(METRIC_KEYS)
     m.update(stable=True, end_reason="time_limit", duration_s=30.0, max_mach=1.05)
@@ -373,14 +381,10 @@ def test_paper_report_verdicts_follow_the_numbers():
     runs = []
     for base in ("nn1", "nn1-nominal"):
         runs += [
-            _entry(base, f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=1.0),
-            _entry(
-                f"{base}+nn2", f"{g}/m0.6-h10000", g, 0.6, rms_left_stab_inversion_error_deg=0.1
-            ),
-            _entry(base, f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=2.0),
-            _entry(
-                f"{base}+nn2", f"{g}/m0.8-h10000", g, 0.8, rms_left_stab_inversion_error_deg=0.3
-            ),
+            _entry(base, f"{g}/m0.6-h10000", g, 0.6, **_inv(1.0, 1.1)),
+            _entry(f"{base}+nn2", f"{g}/m0.6-h10000", g, 0.6, **_inv(0.3, 0.1)),
+            _entry(base, f"{g}/m0.8-h10000", g, 0.8, **_inv(2.0, 2.1)),
+            _entry(f"{base}+nn2", f"{g}/m0.8-h10000", g, 0.8, **_inv(0.5, 0.3)),
             _entry(
                 base, "high-g-turn-outside", stable=False, rms_left_stab_inversion_error_deg=3.0
             ),
@@ -408,7 +412,8 @@ def test_paper_report_verdicts_follow_the_numbers():
     assert "Dryden" in text and "HARV" in text
     assert "nominal" in text
 
-    runs[3]["metrics"]["rms_left_stab_inversion_error_deg"] = 0.5  # ratio 4: lower, not 5x
+    runs[3]["metrics"]["rms_left_stab_inversion_error_settled_deg"] = 0.6  # 3.5x: not 5x
+    runs[9]["metrics"]["rms_left_stab_inversion_error_deg"] = 2.5  # settled 7x, whole-run worse
     runs[4]["metrics"].update(stable=True, end_reason="time_limit")  # nn1 stable, error 15x
     runs[10]["metrics"].update(stable=True, end_reason="time_limit")  # nominal stable...
     runs[10]["metrics"]["rms_left_stab_inversion_error_deg"] = 0.5  # ... and not degraded
@@ -416,8 +421,8 @@ def test_paper_report_verdicts_follow_the_numbers():
     runs[14]["metrics"].update(stable=False, end_reason="beta_limit")
     verdicts = [line for line in paper_report(doc).splitlines() if line.startswith("| (")]
     assert [v.rsplit("**", 2)[1] for v in verdicts] == [
-        "partly",  # a1: one member below 5x
-        "holds",  # a2
+        "partly",  # a1: one member's settled error below 5x
+        "partly",  # a2: one member's whole-run error higher with NN2
         "partly",  # b1: both stable, nn1 degraded
         "does not hold",  # b2: both stable, not degraded
         "partly",  # c: overshoot 20 %
@@ -434,7 +439,13 @@ def test_baselines_table_counts_departures_and_takes_the_median_cost():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     runs = [
-        _entry("a", "high-g-turn", rms_p_error_roll_deg_s=1.1, policy_us_per_step=10.0),
+        _entry(
+            "a",
+            "high-g-turn",
+            rms_p_error_roll_deg_s=1.1,
+            rms_p_error_roll_settled_deg_s=0.07,
+            policy_us_per_step=10.0,
+        ),
         _entry("a", "roll-doublet", stable=False, policy_us_per_step=30.0),
         _entry("a", "turbulence", rms_nz_error_g=0.5, policy_us_per_step=20.0),
         _entry("b", "high-g-turn", policy_us_per_step=5.0),
@@ -442,6 +453,44 @@ def test_baselines_table_counts_departures_and_takes_the_median_cost():
     lines = mod.table({"meta": {}, "runs": runs}).splitlines()
     assert len(lines) == 4 and lines[0].startswith("| agent | stable runs |")
     a = [c.strip() for c in lines[2].split("|")[1:-1]]
-    assert a[0] == "a" and a[1] == "2/3" and a[2] == "1.1" and a[9] == "0.5"
-    assert a[10] == "20" and a[11] == "roll-doublet (nz_limit)"
+    assert a[0] == "a" and a[1] == "2/3" and a[2] == "1.1" and a[3] == "0.07"
+    assert a[10] == "0.5" and a[11] == "20" and a[12] == "roll-doublet (nz_limit)"
     assert lines[3].split("|")[-2].strip() == "-"
+
+
+def test_settled_metrics_leave_out_the_seconds_after_each_command_step():
+    from nnfc_gym.bench.runner import compute_metrics
+    from nnfc_gym.plant import STATE_FIELDS
+
+    dt = 0.125
+    t = np.arange(0.0, 10.0 + dt / 2, dt)
+    p_cmd = np.where(t < 1.0, 0.0, 10.0)  # roll step at 1 s
+    nz_cmd = np.where(t < 4.0, 1.0, 5.0)  # nz step at 4 s
+    # the response lags the roll step by exactly 0.5 s, then tracks within 0.1 deg/s
+    p = np.where(t < 1.5, 0.0, 10.0 - 0.1)
+    history = {f: np.zeros_like(t) for f in STATE_FIELDS}
+    history.update(time_s=t, p_cmd_deg_s=p_cmd, p_deg_s=p, nz_cmd_g=nz_cmd, nz_g=nz_cmd)
+    history.update(beta_cmd_deg=np.zeros_like(t), mach=np.full_like(t, 0.6))
+    for f in ("left_stab_deg", "right_stab_deg", "rudder_deg"):
+        history[f] = np.zeros_like(t)
+    # inversion error: 3 deg in the 2.4 s after each command step, 0.2 deg elsewhere
+    steps = np.column_stack([p_cmd, nz_cmd, np.zeros_like(t)])[1:]
+    ts = t[1:]
+    near = ((ts >= 1.0) & (ts < 3.4)) | ((ts >= 4.0) & (ts < 6.4))
+    applied = np.where(near, 3.0, 0.2)
+    m = compute_metrics(
+        history,
+        "time_limit",
+        plant_dt_s=dt,
+        applied_left_stab_deg=applied,
+        exact_left_stab_deg=np.zeros_like(ts),
+        step_t_s=ts,
+        step_commands=steps,
+    )
+    assert m["rms_p_error_roll_settled_deg_s"] == pytest.approx(0.1)
+    # 4 samples of the lag (10 deg/s) among the roll's 73
+    assert m["rms_p_error_roll_deg_s"] == pytest.approx(math.sqrt((4 * 100 + 69 * 0.01) / 73))
+    assert m["rms_left_stab_inversion_error_settled_deg"] == pytest.approx(0.2)
+    assert m["rms_left_stab_inversion_error_deg"] == pytest.approx(
+        math.sqrt((40 * 9 + 40 * 0.04) / 80)
+    )

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nnfc_gym import metrics
-from nnfc_gym.metrics import RewardConfig
+from nnfc_gym.metrics import RewardConfig, settled_mask
 
 
 def test_tracking_errors_floats_and_arrays():
@@ -119,3 +119,19 @@ def test_surface_rate_rms():
     assert two[1] == pytest.approx(10.0 * math.pi / math.sqrt(2), rel=2e-3)
     with pytest.raises(ValueError):
         metrics.surface_rate_rms_deg_s(ramp, 0.0)
+
+
+def test_settled_mask_starts_settle_s_after_each_command_change():
+    t = np.arange(0.0, 5.0, 0.125)  # exact in binary
+    cmd = np.where(t < 1.0, 0.0, np.where(t < 3.0, 10.0, -10.0))  # changes at 1.0 and 3.0 s
+    m = settled_mask(t, cmd, 0.75)
+    since = np.where(t < 1.0, t, np.where(t < 3.0, t - 1.0, t - 3.0))
+    np.testing.assert_array_equal(m, since >= 0.75)
+    assert m.sum() == 40 - 3 * 6  # six samples (0.75 s) after each of the 3 changes
+    assert settled_mask(t, cmd, 0.0).all()
+    assert not settled_mask(t, np.full_like(t, 3.0), 10.0).any()
+    assert settled_mask(np.zeros(0), np.zeros(0)).shape == (0,)
+    with pytest.raises(ValueError, match="equal length"):
+        settled_mask(t, cmd[:-1])
+    with pytest.raises(ValueError, match="settle_s"):
+        settled_mask(t, cmd, -1.0)

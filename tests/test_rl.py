@@ -185,6 +185,8 @@ def test_train_save_load_fly(tmp_path, algo, extra):
     assert len(rec["normalization"]["obs_mean"]) == 22
     assert set(rec["evaluations"]) == {"eval_heldout", "eval_high_g"}
     assert rec["evaluations"]["eval_high_g"], "no periodic evaluation ran"
+    for ev in rec["evaluations"]["eval_high_g"]:  # errors read from the eval env's full info
+        assert ev["rms_p_error_deg_s"] > 0.0 and ev["rms_nz_error_g"] > 0.0
     assert rec["final_evaluation"]["high-g-turn"]["end_reason"] is not None
     assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
     checkpoints = sorted(

@@ -3,11 +3,12 @@
     python tools/baselines_table.py docs/baselines/results.json
 
 Columns: runs that flew to the end (``stable``) out of all; the paper's high-g turn (roll-phase
-RMS roll-rate error in deg/s, RMS nz error in g, nz overshoot in %, nz 1% settling time in s, max
-abs sideslip in deg); RMS nz error under the 30% left-stabilator loss (g); max abs sideslip with
-the stuck rudder (deg); RMS nz error in turbulence (g); the median of the per-run mean policy
-time per step (us, measured inside the bench); and the runs that departed, with their end
-reasons. Agents appear in the order of the results file.
+RMS roll-rate error in deg/s, the same from 0.8 s after the roll command's step, i.e. without
+the designed rise: ``nnfc_gym.metrics.settled_mask``; RMS nz error in g, nz overshoot in %, nz
+1% settling time in s, max abs sideslip in deg); RMS nz error under the 30% left-stabilator loss
+(g); max abs sideslip with the stuck rudder (deg); RMS nz error in turbulence (g); the median of
+the per-run mean policy time per step (us, measured inside the bench); and the runs that
+departed, with their end reasons. Agents appear in the order of the results file.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ def table(doc: dict) -> str:
         "agent",
         "stable runs",
         "high-g-turn: RMS p err in roll (deg/s)",
+        "same, settled (deg/s)",
         "RMS nz err (g)",
         "nz overshoot (%)",
         "nz 1% settling (s)",
@@ -56,6 +58,7 @@ def table(doc: dict) -> str:
             a,
             f"{stable}/{len(runs)}",
             _fmt(hg.get("rms_p_error_roll_deg_s")),
+            _fmt(hg.get("rms_p_error_roll_settled_deg_s")),
             _fmt(hg.get("rms_nz_error_g")),
             _fmt(hg.get("nz_overshoot_pct"), 2),
             _fmt(hg.get("nz_settling_time_s")),

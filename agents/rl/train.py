@@ -312,7 +312,8 @@ def _callbacks() -> Any:
             self.eval_env.seed(self.eval_seed)
             t0 = time.perf_counter()
             cont = super()._on_step()
-            rms = np.sqrt(self._sq / max(self._n, 1))
+            # no decision with a finite state and its commands: None, never a false zero
+            rms = np.sqrt(self._sq / self._n).tolist() if self._n else [None, None]
             counts = Counter(self._reasons)
             departures = sum(v for k, v in counts.items() if k != "time_limit")
             entry = {
@@ -321,8 +322,8 @@ def _callbacks() -> Any:
                 "episodes": len(self._reasons),
                 "departures": int(departures),
                 "end_reasons": dict(counts),
-                "rms_p_error_deg_s": float(rms[0]),
-                "rms_nz_error_g": float(rms[1]),
+                "rms_p_error_deg_s": rms[0],
+                "rms_nz_error_g": rms[1],
                 "eval_wall_s": time.perf_counter() - t0,
             }
             self.history.append(entry)
@@ -330,13 +331,15 @@ def _callbacks() -> Any:
             self.logger.record(
                 f"{self.label}/departure_rate", departures / max(len(self._reasons), 1)
             )
-            self.logger.record(f"{self.label}/rms_p_error_deg_s", entry["rms_p_error_deg_s"])
-            self.logger.record(f"{self.label}/rms_nz_error_g", entry["rms_nz_error_g"])
+            if self._n:
+                self.logger.record(f"{self.label}/rms_p_error_deg_s", rms[0])
+                self.logger.record(f"{self.label}/rms_nz_error_g", rms[1])
             if self.verbose:
                 print(
                     f"[{self.label}] t={entry['timesteps']} return {entry['mean_return']:.1f} "
                     f"departures {departures}/{len(self._reasons)} "
-                    f"rms p {rms[0]:.2f} deg/s nz {rms[1]:.3f} g {dict(counts)}",
+                    f"rms p {entry['rms_p_error_deg_s']} deg/s nz {entry['rms_nz_error_g']} g "
+                    f"{dict(counts)}",
                     flush=True,
                 )
             return cont
@@ -512,7 +515,12 @@ def train(
         e = DummyVecEnv(
             [
                 env_factory(
-                    name, frame_skip=frame_skip, reward=reward, seed=s, reward_scale=reward_scale
+                    name,
+                    frame_skip=frame_skip,
+                    reward=reward,
+                    seed=s,
+                    reward_scale=reward_scale,
+                    slim_info=False,  # the eval callback reads info["state"], ["commands"]
                 )
             ]
         )

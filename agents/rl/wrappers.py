@@ -205,8 +205,10 @@ def env_factory(
     reward: RewardConfig | None = None,
     seed: int | None = None,
     reward_scale: float = 1.0,
+    slim_info: bool = True,
 ) -> Callable[[], gymnasium.Env]:
-    """A picklable zero-argument callable building :func:`make_env` (for ``SubprocVecEnv``)."""
+    """A picklable zero-argument callable building :func:`make_env` (for ``SubprocVecEnv``);
+    evaluation envs take ``slim_info=False`` (their callbacks read the state and commands)."""
     reward_dict = None if reward is None else asdict(reward)
     return functools.partial(
         make_env,
@@ -215,6 +217,7 @@ def env_factory(
         reward=reward_dict,
         seed=seed,
         reward_scale=reward_scale,
+        slim_info=slim_info,
     )
 
 

@@ -23,6 +23,7 @@ from typing import IO, Any
 import numpy as np
 
 from nnfc_gym.bench.runner import METRIC_KEYS
+from nnfc_gym.metrics import INNER_SETTLE_S, OUTER_SETTLE_S
 
 __all__ = [
     "PAPER_SETTLING_S",
@@ -134,11 +135,13 @@ _SUMMARY_COLUMNS = (
     ("duration_s", "t end (s)"),
     ("rms_p_error_deg_s", "RMS p err (deg/s)"),
     ("rms_p_error_roll_deg_s", "RMS p err roll (deg/s)"),
+    ("rms_p_error_roll_settled_deg_s", "RMS p err roll settled (deg/s)"),
     ("rms_nz_error_g", "RMS nz err (g)"),
     ("max_abs_beta_deg", "max abs beta (deg)"),
     ("nz_overshoot_pct", "nz overshoot (%)"),
     ("nz_settling_time_s", "nz 1% settling (s)"),
     ("rms_left_stab_inversion_error_deg", "RMS left-stab inv. err (deg)"),
+    ("rms_left_stab_inversion_error_settled_deg", "same, settled (deg)"),
     ("rms_surface_rate_deg_s", "RMS surface rate (deg/s)"),
     ("max_mach", "max Mach"),
     ("final_mach", "final Mach"),
@@ -232,22 +235,31 @@ def _combine(verdicts: Sequence[str]) -> str:
 
 FLOOR_AGENT = "ndi+nn2"
 """Exact inversion with NN2 on top: its inversion error is NN2's own departure from the static
-inverse (actuator lag, alpha-dot), the floor an NN1+NN2 pair can reach on this metric."""
+inverse, the floor an NN1+NN2 pair can reach on this metric. It falls mostly in the seconds
+after the command steps, where the pseudo-control is large and NN2's ``u^n`` basis raises its
+adaptation gain (compare its whole-run and settled RMS)."""
 NN1_PAIRS: tuple[tuple[str, str, str], ...] = (
     ("nn1", "nn1+nn2", "NN1 trained on the plant's own model"),
     ("nn1-nominal", "nn1-nominal+nn2", "NN1 trained on the nominal (low-speed) model"),
 )
 """(NN1 alone, NN1+NN2, what that NN1 is) pairs the grid and outside claims are scored on."""
 RATIO_TARGET = 5.0
-"""Inversion-error ratio NN1 / NN1+NN2 a grid member needs to support claim (a)."""
+"""Settled inversion-error ratio NN1 / NN1+NN2 a grid member needs to support claim (a)."""
 
 
-def _floor_cell(runs: _Runs, sid: str) -> str:
+def _floor_cells(runs: _Runs, sid: str) -> str:
     m = runs.m(FLOOR_AGENT, sid)
     if m is None:
-        return " - |"
-    v = m["rms_left_stab_inversion_error_deg"]
-    return f" {_fmt(v)} |" if m["stable"] else f" {_fmt(v)} ({_stab(m)}) |"
+        return " - | - |"
+    v, w = m["rms_left_stab_inversion_error_deg"], m["rms_left_stab_inversion_error_settled_deg"]
+    run = "" if m["stable"] else f" ({_stab(m)})"
+    return f" {_fmt(v)}{run} | {_fmt(w)} |"
+
+
+def _ratio(a: Mapping[str, Any] | None, b: Mapping[str, Any] | None, key: str) -> float | None:
+    ra = None if a is None else a.get(key)
+    rb = None if b is None else b.get(key)
+    return ra / rb if ra is not None and rb else None
 
 
 def _claim_grid(
@@ -267,13 +279,18 @@ def _claim_grid(
         "near-exact inversion computed alongside is an order of magnitude lower with NN1+NN2 "
         "(Fig. 9) than with NN1 alone (Fig. 8), and NN2's errors are of short duration.",
         "",
-        "**Measured.** RMS over each run of the applied left-stabilator command minus the exact "
-        "inversion of the same desired dynamics, clipped to the surface travel so that saturation "
-        "both would hit is not counted (`rms_left_stab_inversion_error_deg`); ratio = "
-        f"{base} / {adapted}. Rule: a member supports the claim when {adapted} flies the "
-        f"whole maneuver (`stable`) with ratio >= {RATIO_TARGET:g}; the claim *holds* when "
-        f"every member does, *partly* when {adapted} is stable and lower than {base} on at "
-        "least half of them.",
+        "**Measured.** The applied left-stabilator command minus the exact inversion of the same "
+        "desired dynamics, clipped to the surface travel so that saturation both would hit is "
+        "not counted: RMS over the whole run (`rms_left_stab_inversion_error_deg`) and over the "
+        f"steps at least {_fmt(OUTER_SETTLE_S)} s (the outer loop's design settling time) after "
+        "the last command step, i.e. the persistent error without the seconds after the roll-in "
+        "and the 5 g pull-up (`..._settled_deg`, about 84 % of the run). Ratios = "
+        f"{base} / {adapted}. Rule: a member supports the claim when {adapted} flies the whole "
+        f"maneuver (`stable`), its settled error is at least {RATIO_TARGET:g} times lower and "
+        "its whole-run error is lower (what NN2 adds after a command step is of short duration "
+        f"and does not outweigh what it removes); the claim *holds* when every member does, "
+        f"*partly* when {adapted} is stable and lower over the whole run on at least half of "
+        "them.",
         "",
     ]
     if not ids:
@@ -282,29 +299,38 @@ def _claim_grid(
     floor = any(runs.m(FLOOR_AGENT, sid) is not None for sid in ids)
     out += [
         f"| member | M0 | h0 (ft) | {base} RMS (deg) | {base} run | {adapted} RMS (deg) | "
-        f"{adapted} run | ratio | max Mach |" + (f" {FLOOR_AGENT} RMS (deg) |" if floor else ""),
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |" + (" --- |" if floor else ""),
+        f"{adapted} run | ratio | {base} settled (deg) | {adapted} settled (deg) | "
+        "settled ratio | max Mach |"
+        + (f" {FLOOR_AGENT} RMS (deg) | {FLOOR_AGENT} settled (deg) |" if floor else ""),
+        "|" + " --- |" * 12 + (" --- | --- |" if floor else ""),
     ]
-    n_target = n_order = n_lower = 0
+    n_support = n_target = n_settled = n_order = n_lower = 0
+    whole, settled = (
+        "rms_left_stab_inversion_error_deg",
+        "rms_left_stab_inversion_error_settled_deg",
+    )
     for sid in ids:
         a, b = runs.m(base, sid), runs.m(adapted, sid)
-        ra = None if a is None else a["rms_left_stab_inversion_error_deg"]
-        rb = None if b is None else b["rms_left_stab_inversion_error_deg"]
-        ratio = ra / rb if ra is not None and rb else None
-        stable_b = b is not None and b["stable"]
-        if stable_b and ratio is not None:
+        ratio, s_ratio = _ratio(a, b, whole), _ratio(a, b, settled)
+        if b is not None and b["stable"] and ratio is not None:
             n_target += ratio >= RATIO_TARGET
-            n_order += ratio >= 10
             n_lower += ratio > 1
+            if s_ratio is not None:
+                n_settled += s_ratio >= RATIO_TARGET
+                n_order += s_ratio >= 10
+                n_support += s_ratio >= RATIO_TARGET and ratio > 1
         ini = initial[sid]
         out.append(
             f"| `{sid}` | {_fmt(ini.get('mach'))} | {_fmt(ini.get('altitude_ft'))} | "
-            f"{_fmt(ra)} | {_stab(a)} | {_fmt(rb)} | {_stab(b)} | {_fmt(ratio)} | "
+            f"{_fmt(None if a is None else a[whole])} | {_stab(a)} | "
+            f"{_fmt(None if b is None else b[whole])} | {_stab(b)} | {_fmt(ratio)} | "
+            f"{_fmt(None if a is None else a.get(settled))} | "
+            f"{_fmt(None if b is None else b.get(settled))} | {_fmt(s_ratio)} | "
             f"{_fmt(None if a is None else a['max_mach'])} |"
-            + (_floor_cell(runs, sid) if floor else "")
+            + (_floor_cells(runs, sid) if floor else "")
         )
     n = len(ids)
-    if n_target == n:
+    if n_support == n:
         verdict = "holds"
     elif 2 * n_lower >= n:
         verdict = "partly"
@@ -312,8 +338,10 @@ def _claim_grid(
         verdict = "does not hold"
     out += [
         "",
-        f"{adapted} stable with ratio >= {RATIO_TARGET:g} on {n_target} of {n} members "
-        f"(>= 10 on {n_order}); stable and lower than {base} on {n_lower} of {n}.",
+        f"{adapted} stable with settled ratio >= {RATIO_TARGET:g} on {n_settled} of {n} members "
+        f"(>= 10 on {n_order}) and whole-run ratio >= {RATIO_TARGET:g} on {n_target} of {n}; "
+        f"stable and lower than {base} over the whole run on {n_lower} of {n}; supporting "
+        f"the claim: {n_support} of {n}.",
     ]
     return verdict, out
 
@@ -398,10 +426,14 @@ def _claim_step(runs: _Runs, agents_run: Sequence[str]) -> tuple[str, list[str]]
         f"*holds* when stable, overshoot <= 1 % and settling within 25 % of {PAPER_SETTLING_S} "
         "s; *partly* when stable, overshoot <= 5 % and settled within twice that; the claim "
         "holds when both runs hold. ndi (exact inversion) shows what the CAS gives with "
-        "perfect inversion.",
+        "perfect inversion. Beside them, the roll of the same maneuvers: RMS roll-rate error "
+        "while the roll command is non-zero, over the whole roll and from "
+        f"{_fmt(INNER_SETTLE_S)} s after the roll command's step (the inner loops' design settling "
+        "time; `nnfc_gym.metrics.settled_mask`), and the largest sideslip.",
         "",
-        "| scenario | agent | run | nz overshoot (%) | nz 1% settling (s) | RMS nz err (g) |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| scenario | agent | run | nz overshoot (%) | nz 1% settling (s) | RMS nz err (g) | "
+        "RMS p err roll (deg/s) | same, settled (deg/s) | max abs beta (deg) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     grades = []
     for sid in sids:
@@ -413,7 +445,10 @@ def _claim_step(runs: _Runs, agents_run: Sequence[str]) -> tuple[str, list[str]]
             ts_txt = _fmt(ts) if ts is not None else ("not settled" if m["stable"] else "-")
             out.append(
                 f"| `{sid}` | {name} | {_stab(m)} | {_fmt(m['nz_overshoot_pct'])} | "
-                f"{ts_txt} | {_fmt(m['rms_nz_error_g'])} |"
+                f"{ts_txt} | {_fmt(m['rms_nz_error_g'])} | "
+                f"{_fmt(m.get('rms_p_error_roll_deg_s'))} | "
+                f"{_fmt(m.get('rms_p_error_roll_settled_deg_s'))} | "
+                f"{_fmt(m['max_abs_beta_deg'])} |"
             )
         grades.append(_step_grade(runs.m("nn1+nn2", sid)))
     out += ["", "nn1+nn2: " + ", ".join(f"`{s}` {g}" for s, g in zip(sids, grades, strict=True))]
@@ -452,9 +487,10 @@ def _claim_failure(runs: _Runs, agents_run: Sequence[str]) -> tuple[str, list[st
         f"with an RMS roll-phase p error within 25 % of the reference (<= {_fmt(tol)} deg/s); "
         "*partly* when stable but worse; *does not hold* when it departs.",
         "",
-        "| agent | run (failure) | RMS p err roll (deg/s) | RMS p err (deg/s) | "
-        "max abs beta (deg) | RMS nz err (g) | healthy RMS p err roll (deg/s) |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| agent | run (failure) | RMS p err roll (deg/s) | same, settled (deg/s) | "
+        "RMS p err (deg/s) | max abs beta (deg) | RMS nz err (g) | "
+        "healthy RMS p err roll (deg/s) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name in agents_run:
         m = runs.m(name, sid)
@@ -463,6 +499,7 @@ def _claim_failure(runs: _Runs, agents_run: Sequence[str]) -> tuple[str, list[st
         h = runs.m(name, "high-g-turn")
         out.append(
             f"| {name} | {_stab(m)} | {_fmt(m['rms_p_error_roll_deg_s'])} | "
+            f"{_fmt(m.get('rms_p_error_roll_settled_deg_s'))} | "
             f"{_fmt(m['rms_p_error_deg_s'])} | {_fmt(m['max_abs_beta_deg'])} | "
             f"{_fmt(m['rms_nz_error_g'])} | "
             f"{_fmt(None if h is None else h['rms_p_error_roll_deg_s'])} |"
@@ -513,8 +550,9 @@ def _differences() -> list[str]:
         "report also flies `nn1-nominal`, the same network trained on the nominal model: the "
         "low-speed HARV data without the Mach tables (an imperfect model, the case the paper's "
         "NN2 is for). The near-exact reference (`exact_deflections_deg`) inverts the plant's "
-        "full model each step; it leaves out the actuator lag and the alpha-dot terms, so a "
-        "well-adapted NN2 departs from it by a few tenths of a degree.",
+        "full model each step. NN2 on top of it (`ndi+nn2`, in the grid tables) departs from it "
+        "mostly in the seconds after the command steps, where the pseudo-control is large and "
+        "NN2's `u^n` basis raises its adaptation gain: the floor of this metric.",
         "- **Engines and integration.** Two F404s at a fixed full-afterburner throttle; "
         "JSBSim's integrators at the paper's 0.0058 s step (the paper used a "
         "predictor-corrector method).",

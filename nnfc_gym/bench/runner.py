@@ -21,7 +21,13 @@ from typing import Any, TextIO
 import numpy as np
 
 import scenarios
-from nnfc_gym.metrics import first_order_step_metrics, rms, surface_rates_deg_s
+from nnfc_gym.metrics import (
+    OUTER_SETTLE_S,
+    first_order_step_metrics,
+    rms,
+    settled_mask,
+    surface_rates_deg_s,
+)
 from nnfc_gym.plant import SURFACE_LIMITS_DEG
 
 __all__ = [
@@ -41,11 +47,13 @@ METRIC_KEYS: tuple[str, ...] = (
     "duration_s",
     "rms_p_error_deg_s",
     "rms_p_error_roll_deg_s",
+    "rms_p_error_roll_settled_deg_s",
     "rms_nz_error_g",
     "max_abs_beta_deg",
     "nz_overshoot_pct",
     "nz_settling_time_s",
     "rms_left_stab_inversion_error_deg",
+    "rms_left_stab_inversion_error_settled_deg",
     "rms_surface_rate_deg_s",
     "max_mach",
     "final_mach",
@@ -54,10 +62,14 @@ METRIC_KEYS: tuple[str, ...] = (
 """Keys of every run's ``metrics`` (values ``None`` where not applicable or not finite):
 ``stable`` (ended by the ``time_limit`` truncation), ``end_reason`` (the env's, or ``error: ...``),
 ``duration_s`` (s flown), RMS errors command minus response over the run (``rms_p_error_roll``:
-while ``|p_cmd| > 0``), ``max_abs_beta_deg``, ``nz_overshoot_pct`` / ``nz_settling_time_s``
+while ``|p_cmd| > 0``; ``rms_p_error_roll_settled``: the same from
+``nnfc_gym.metrics.INNER_SETTLE_S`` = 0.8 s after each change of the roll command, i.e. without the
+designed rise to the step), ``max_abs_beta_deg``, ``nz_overshoot_pct`` / ``nz_settling_time_s``
 (largest nz command step, 1 % band; settling ``None`` when not settled within the step's
 window), ``rms_left_stab_inversion_error_deg`` (applied left-stabilator command minus the
-agent's ``exact_deflections_deg[0]`` clipped to the travel), ``rms_surface_rate_deg_s`` (all
+agent's ``exact_deflections_deg[0]`` clipped to the travel; ``..._settled_deg``: the same over
+the agent steps at least ``nnfc_gym.metrics.OUTER_SETTLE_S`` = 2.4 s after the last change of
+any command, the persistent part of the error), ``rms_surface_rate_deg_s`` (all
 three surface position rates), ``max_mach``, ``final_mach``, ``policy_us_per_step`` (mean wall
 time of ``predict``, us)."""
 
@@ -130,13 +142,17 @@ def compute_metrics(
     applied_left_stab_deg: np.ndarray | None = None,
     exact_left_stab_deg: np.ndarray | None = None,
     policy_s: np.ndarray | None = None,
+    step_t_s: np.ndarray | None = None,
+    step_commands: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """The run's metrics (see :data:`METRIC_KEYS`) from the env's ``history()``.
 
     Rows with a non-finite state (a diverged last step) are dropped; errors are RMS over the
     plant steps after the reset row. ``applied_left_stab_deg`` / ``exact_left_stab_deg``: the
     left stabilator command the env applied and the agent's exact inversion, per agent step
-    (deg); ``policy_s``: seconds per ``predict`` call.
+    (deg); ``policy_s``: seconds per ``predict`` call; ``step_t_s`` / ``step_commands``: the
+    time (s) and the ``(p_cmd_deg_s, nz_cmd_g, beta_cmd_deg)`` commands of those agent steps
+    (``(n, 3)``), for the settled inversion error.
     """
     m: dict[str, Any] = dict.fromkeys(METRIC_KEYS)
     m["stable"] = end_reason == "time_limit"
@@ -146,9 +162,16 @@ def compute_metrics(
         m["policy_us_per_step"] = _finite(np.mean(policy_s) * 1e6)
     if applied_left_stab_deg is not None and exact_left_stab_deg is not None:
         err = np.asarray(applied_left_stab_deg, float) - np.asarray(exact_left_stab_deg, float)
-        err = err[np.isfinite(err)]
-        if err.size:
-            m["rms_left_stab_inversion_error_deg"] = _finite(rms(err))
+        ok_err = np.isfinite(err)
+        if ok_err.any():
+            m["rms_left_stab_inversion_error_deg"] = _finite(rms(err[ok_err]))
+        if step_t_s is not None and step_commands is not None and len(step_t_s) == err.size:
+            cmds = np.asarray(step_commands, float).reshape(err.size, -1)
+            settled = ok_err.copy()
+            for j in range(cmds.shape[1]):
+                settled &= settled_mask(step_t_s, cmds[:, j], OUTER_SETTLE_S)
+            if settled.any():
+                m["rms_left_stab_inversion_error_settled_deg"] = _finite(rms(err[settled]))
     if t.size == 0:
         return m
     from nnfc_gym.plant import STATE_FIELDS
@@ -171,6 +194,9 @@ def compute_metrics(
     rolling = np.abs(h["p_cmd_deg_s"][1:]) > 0.0
     if rolling.any():
         m["rms_p_error_roll_deg_s"] = _finite(rms(p_err[rolling]))
+        settled = rolling & settled_mask(t, h["p_cmd_deg_s"])[1:]
+        if settled.any():
+            m["rms_p_error_roll_settled_deg_s"] = _finite(rms(p_err[settled]))
     m["rms_nz_error_g"] = _finite(rms((h["nz_cmd_g"] - h["nz_g"])[1:]))
     surf = np.column_stack([h["left_stab_deg"], h["right_stab_deg"], h["rudder_deg"]])
     m["rms_surface_rate_deg_s"] = _finite(rms(surface_rates_deg_s(surf, plant_dt_s)))
@@ -301,6 +327,8 @@ def run_one(spec: RunSpec) -> RunResult:
         applied_left_stab_deg=u[:, 0] if has_exact else None,
         exact_left_stab_deg=exact if has_exact else None,
         policy_s=np.array(policy_s, dtype=float),
+        step_t_s=arrays["step_t"],
+        step_commands=arrays["step_commands"],
     )
     arrays["meta"] = np.array([spec.agent, sc.id, str(spec.seed), end_reason])
     return RunResult(
