@@ -275,6 +275,10 @@ def fly(
 
 
 # --------------------------------------------------------------------------------- callbacks
+def _fmt_opt(x: float | None, digits: int) -> str:
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
 def _callbacks() -> Any:
     """The SB3 callback classes (defined on first use, so this module imports without SB3)."""
     from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
@@ -338,7 +342,7 @@ def _callbacks() -> Any:
                 print(
                     f"[{self.label}] t={entry['timesteps']} return {entry['mean_return']:.1f} "
                     f"departures {departures}/{len(self._reasons)} "
-                    f"rms p {entry['rms_p_error_deg_s']} deg/s nz {entry['rms_nz_error_g']} g "
+                    f"rms p {_fmt_opt(rms[0], 2)} deg/s nz {_fmt_opt(rms[1], 3)} g "
                     f"{dict(counts)}",
                     flush=True,
                 )
