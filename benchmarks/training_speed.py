@@ -1,15 +1,23 @@
 """PPO training steps/s on the F/A-18 env over the same on a trivial env, in the same run.
 
 Both runs use the shipped PPO settings (``agents.rl.train.DEFAULT_HYPERPARAMETERS["ppo"]``: the
-network, ``n_steps``, ``batch_size``, ``n_epochs``), the same ``--n-envs`` ``SubprocVecEnv``
-workers inside ``VecNormalize`` and the same number of env steps (default 20,480 = 5 updates of
-2 x 2048). The F/A-18 env is ``rl-train`` at ``--frame-skip`` (default 4, as trained); the
-trivial env has the same observation and action spaces and episode length and returns zeros.
-So the ratio is the share of the training time that is not spent simulating the aircraft:
-the target is >= 0.8. Creating the envs and the model is not timed; the runs alternate (trivial,
-F-18, trivial, F-18, ...) and each keeps its best of ``--repeats``.
+network, ``n_steps``, ``batch_size``, ``n_epochs``), the same ``--n-envs`` workers
+(``SubprocVecEnv`` as trained, or ``--vec-env dummy``) inside ``VecNormalize`` and the same
+number of env steps (default 20,480 = 5 updates of 2 x 2048). The F/A-18 env is ``rl-train``
+at ``--frame-skip`` (default 4, as trained); the trivial env has the same observation and action
+spaces and episode length and returns zeros. So the ratio is the share of the training time
+that is not spent simulating the aircraft: the target is >= 0.8. Creating the envs and the
+model is not timed; the runs alternate (trivial, F-18, trivial, F-18, ...) and each keeps its
+best of ``--repeats``.
+
+A third run explains the ratio: the trivial env made to busy-wait, at every step, the F/A-18
+env's own CPU time per step (measured in-process first: the wrapped env as trained, resets
+included, under an untrained policy's actions). Any env of that cost gets about the ratio it
+shows: on a 2-core machine the simulation's own cost, together with the ``SubprocVecEnv``
+round trips it makes the waiting learner sleep through, sets the ratio.
 
     python benchmarks/training_speed.py [--steps 20480] [--n-envs 2] [--repeats 1]
+        [--vec-env subproc|dummy]
 """
 
 from __future__ import annotations
@@ -47,6 +55,36 @@ class ZeroEnv(gymnasium.Env):
         return self._obs.copy(), 0.0, False, self._t >= self.episode_steps, {}
 
 
+class BusyEnv(ZeroEnv):
+    """:class:`ZeroEnv` that busy-waits ``busy_us`` microseconds of wall time per step."""
+
+    def __init__(self, episode_steps: int, busy_us: float):
+        super().__init__(episode_steps)
+        self.busy_s = float(busy_us) * 1e-6
+
+    def step(self, action):
+        end = time.perf_counter() + self.busy_s
+        while time.perf_counter() < end:
+            pass
+        return super().step(action)
+
+
+def f18_step_us(frame_skip: int, steps: int = 20_000, seed: int = 0) -> float:
+    """CPU time (us) per step of the F/A-18 training env in this process, resets included, with
+    the actions of an untrained PPO policy (unit normal, clipped to [-1, 1]), as in the timed
+    runs."""
+    env = _f18(frame_skip)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    actions = np.clip(rng.standard_normal((steps, 3)), -1.0, 1.0).astype(np.float32)
+    t = time.process_time()
+    for a in actions:
+        _, _, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            env.reset()
+    return (time.process_time() - t) / steps * 1e6
+
+
 def _f18(frame_skip: int) -> gymnasium.Env:
     from agents.rl.wrappers import make_env
 
@@ -59,17 +97,25 @@ def _zero(episode_steps: int) -> gymnasium.Env:
     return Monitor(ZeroEnv(episode_steps))
 
 
-def time_ppo(make: Any, n_envs: int, steps: int, seed: int = 0) -> float:
-    """Steps/s of ``PPO.learn(steps)`` on ``n_envs`` ``SubprocVecEnv`` copies of ``make()``."""
+def _busy(episode_steps: int, busy_us: float) -> gymnasium.Env:
+    from stable_baselines3.common.monitor import Monitor
+
+    return Monitor(BusyEnv(episode_steps, busy_us))
+
+
+def time_ppo(make: Any, n_envs: int, steps: int, seed: int = 0, vec_env: str = "subproc") -> float:
+    """Steps/s of ``PPO.learn(steps)`` on ``n_envs`` copies of ``make()`` in a
+    ``SubprocVecEnv`` (``vec_env="subproc"``) or a ``DummyVecEnv`` (``"dummy"``)."""
     import torch
     from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import SubprocVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
     from agents.rl.train import DEFAULT_HYPERPARAMETERS, _policy_kwargs
 
     torch.set_num_threads(1)
     hp = copy.deepcopy(DEFAULT_HYPERPARAMETERS["ppo"])
-    venv = VecNormalize(SubprocVecEnv([make] * n_envs), gamma=hp["gamma"])
+    cls = {"subproc": SubprocVecEnv, "dummy": DummyVecEnv}[vec_env]
+    venv = VecNormalize(cls([make] * n_envs), gamma=hp["gamma"])
     venv.seed(seed)
     model = PPO(
         "MlpPolicy",
@@ -93,26 +139,34 @@ def main() -> None:
     ap.add_argument("--n-envs", type=int, default=2)
     ap.add_argument("--frame-skip", type=int, default=4)
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--vec-env", choices=("subproc", "dummy"), default="subproc")
     a = ap.parse_args()
 
     from nnfc_gym.env import F18Env
 
     episode = F18Env("rl-train", frame_skip=a.frame_skip).max_episode_steps
-    best = {"zero": 0.0, "f18": 0.0}
+    busy_us = f18_step_us(a.frame_skip)
+    makers = {
+        "zero": functools.partial(_zero, episode),
+        "f18": functools.partial(_f18, a.frame_skip),
+        "busy": functools.partial(_busy, episode, busy_us),
+    }
+    best = dict.fromkeys(makers, 0.0)
     for _ in range(a.repeats):
-        best["zero"] = max(
-            best["zero"], time_ppo(functools.partial(_zero, episode), a.n_envs, a.steps)
-        )
-        best["f18"] = max(
-            best["f18"], time_ppo(functools.partial(_f18, a.frame_skip), a.n_envs, a.steps)
-        )
-    z, f = best["zero"], best["f18"]
+        for name, make in makers.items():
+            best[name] = max(best[name], time_ppo(make, a.n_envs, a.steps, vec_env=a.vec_env))
+    z, f, b = best["zero"], best["f18"], best["busy"]
     print(
-        f"PPO ({a.n_envs} SubprocVecEnv, {a.steps} env steps, frame_skip {a.frame_skip}, "
+        f"PPO ({a.n_envs} {a.vec_env} envs, {a.steps} env steps, frame_skip {a.frame_skip}, "
         f"episode {episode} steps; best of {a.repeats})"
     )
     print(f"trivial env:  {z:8.0f} steps/s")
     print(f"F/A-18 env:   {f:8.0f} steps/s  ({f * a.frame_skip:.0f} plant steps/s)")
+    print(
+        f"busy env:     {b:8.0f} steps/s  (trivial env + {busy_us:.1f} us busy-wait per step, "
+        "the F/A-18 env's in-process CPU time)"
+    )
+    print(f"ratio busy / trivial:   {b / z:.3f}  (any env of the F/A-18 env's cost)")
     print(f"ratio F/A-18 / trivial: {f / z:.3f}  (target >= 0.8)")
 
 

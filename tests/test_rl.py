@@ -165,6 +165,19 @@ def _fly_some(policy, steps: int = 300) -> None:
     ("algo", "extra"),
     [
         ("ppo", ["--n-envs", "2", "--set", "n_steps=512", "--set", "batch_size=128"]),
+        (
+            "ppo",
+            [
+                "--n-envs",
+                "2",
+                "--vec-env",
+                "dummy",
+                "--set",
+                "n_steps=512",
+                "--set",
+                "batch_size=128",
+            ],
+        ),
         ("sac", ["--set", "learning_starts=300", "--set", "batch_size=64"]),
     ],
 )
@@ -178,6 +191,8 @@ def test_train_save_load_fly(tmp_path, algo, extra):
     for key in train.REQUIRED_KEYS:
         assert key in rec, key
     assert rec["algo"] == algo and rec["seed"] == 1 and rec["timesteps"] >= 1024
+    subproc = algo == "ppo" and "dummy" not in extra
+    assert rec["vec_env"] == ("SubprocVecEnv" if subproc else "DummyVecEnv")
     assert rec["frame_skip"] == 4 and rec["control_dt_s"] == pytest.approx(4 * 0.0058)
     assert rec["reward"]["termination_penalty"] > 0
     assert rec["steps_per_s"] > 0 and rec["wall_time_s"] > 0

@@ -1,12 +1,14 @@
 """``nnfc-train``: train the PPO / SAC baselines on the ``rl-train`` scenario.
 
     nnfc-train --algo ppo --timesteps 1000000 --seed 0 --out runs/ppo [--n-envs 2]
-               [--frame-skip 4] [--eval-freq 50000] [--set KEY=VALUE ...]
+               [--vec-env subproc|dummy] [--frame-skip 4] [--eval-freq 50000]
+               [--set KEY=VALUE ...]
     python -m agents.rl.train --algo sac --timesteps 200000 --out runs/sac
 
 Training: ``rl-train`` (random initial condition, random p / nz command segments, no failures)
 with ``frame_skip`` plant steps per decision (default 4: 0.0232 s, 43 Hz), in ``SubprocVecEnv``
-(PPO, ``--n-envs`` processes) or ``DummyVecEnv`` (SAC, one env), inside ``VecNormalize``
+(PPO, ``--n-envs`` processes) or ``DummyVecEnv`` (SAC, one env; or PPO with ``--vec-env
+dummy``, faster on 2 cores), inside ``VecNormalize``
 (running observation normalisation; PPO's reward scaled by the running return std, SAC's by a
 fixed 0.1).
 The agent's action is an increment on the surfaces' current positions (symmetric and
@@ -442,6 +444,7 @@ def train(
     *,
     seed: int = 0,
     n_envs: int | None = None,
+    vec_env: str | None = None,
     frame_skip: int = 4,
     eval_freq: int = 50_000,
     eval_episodes: int = 5,
@@ -458,7 +461,11 @@ def train(
     verbose: int = 1,
 ) -> dict[str, Any]:
     """Train ``algo`` (``"ppo"``/``"sac"``) for ``timesteps`` env steps into ``out``; returns
-    the training record (also written to ``out/training.json``). ``eval_freq`` and
+    the training record (also written to ``out/training.json``). ``vec_env``: ``"subproc"``
+    (``SubprocVecEnv``, one process per env: the default for PPO with several envs) or
+    ``"dummy"`` (``DummyVecEnv``, the envs in turn in this process: the default otherwise, and
+    the faster choice on a 2-core machine, where the workers' pipe round trips cost more than
+    the simulation; ``benchmarks/training_speed.py --vec-env``). ``eval_freq`` and
     ``checkpoint_freq`` are in env steps (0: off); ``overrides``: hyperparameters (dotted keys
     for nested ones, e.g. ``policy_kwargs.net_arch``)."""
     import stable_baselines3
@@ -487,6 +494,10 @@ def train(
     out.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(max(1, int(torch_threads)))
     n_envs = int(n_envs if n_envs is not None else (2 if algo == "ppo" else 1))
+    if vec_env is None:
+        vec_env = "subproc" if algo == "ppo" and n_envs > 1 else "dummy"
+    if vec_env not in ("subproc", "dummy"):
+        raise ValueError(f"vec_env must be 'subproc' or 'dummy', got {vec_env!r}")
     hp = copy.deepcopy(DEFAULT_HYPERPARAMETERS[algo])
     for key, value in (overrides or {}).items():
         _set_nested(hp, key, value)
@@ -509,7 +520,7 @@ def train(
         )
         for i in range(n_envs)
     ]
-    raw = SubprocVecEnv(fns) if algo == "ppo" and n_envs > 1 else DummyVecEnv(fns)
+    raw = SubprocVecEnv(fns) if vec_env == "subproc" else DummyVecEnv(fns)
     raw.seed(seed)
     venv = VecNormalize(
         raw, norm_obs=True, norm_reward=norm_reward, clip_obs=10.0, gamma=hp["gamma"]
@@ -705,6 +716,13 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", required=True, help="output folder")
     ap.add_argument("--n-envs", type=int, default=None, help="parallel envs (PPO 2, SAC 1)")
+    ap.add_argument(
+        "--vec-env",
+        choices=("subproc", "dummy"),
+        default=None,
+        help="SubprocVecEnv (default for PPO with several envs) or DummyVecEnv (default "
+        "otherwise; faster on 2 cores)",
+    )
     ap.add_argument("--frame-skip", type=int, default=4, help="plant steps per decision")
     ap.add_argument("--eval-freq", type=int, default=50_000, help="env steps between evals (0 off)")
     ap.add_argument("--eval-episodes", type=int, default=5, help="held-out episodes per eval")
@@ -763,6 +781,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         a.out,
         seed=a.seed,
         n_envs=a.n_envs,
+        vec_env=a.vec_env,
         frame_skip=a.frame_skip,
         eval_freq=a.eval_freq,
         eval_episodes=a.eval_episodes,
