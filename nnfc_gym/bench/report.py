@@ -35,7 +35,7 @@ __all__ = [
     "write_results",
 ]
 
-PAPER_SETTLING_S = 2.4
+PAPER_SETTLING_S = OUTER_SETTLE_S
 """The paper's 1 % settling time of the nz response (s), the CAS outer loop's design value."""
 GRID_ID = "high-g-turn-grid"
 
