@@ -13,8 +13,11 @@ best of ``--repeats``.
 A third run explains the ratio: the trivial env made to busy-wait, at every step, the F/A-18
 env's own CPU time per step (measured in-process first: the wrapped env as trained, resets
 included, under an untrained policy's actions). Any env of that cost gets about the ratio it
-shows: on a 2-core machine the simulation's own cost, together with the ``SubprocVecEnv``
-round trips it makes the waiting learner sleep through, sets the ratio.
+shows. A fourth, untimed run reads the F/A-18 env's CPU time per step inside training (a
+``CPUTimer`` wrapper in each worker): interleaved with the learner it is well above the
+in-process figure, which is what separates the two ratios (most likely the plant's memory
+traffic with cold caches after each wait for the pipe, where the busy-wait has none; not
+measured).
 
     python benchmarks/training_speed.py [--steps 20480] [--n-envs 2] [--repeats 1]
         [--vec-env subproc|dummy]
@@ -69,6 +72,25 @@ class BusyEnv(ZeroEnv):
         return super().step(action)
 
 
+class CPUTimer(gymnasium.Wrapper):
+    """Accumulates this process's CPU time in ``step`` (resets excluded): ``cpu_us_per_step``."""
+
+    def __init__(self, env: gymnasium.Env):
+        super().__init__(env)
+        self.cpu_s, self.steps = 0.0, 0
+
+    @property
+    def cpu_us_per_step(self) -> float:
+        return self.cpu_s / max(self.steps, 1) * 1e6
+
+    def step(self, action):
+        t = time.process_time()
+        out = self.env.step(action)
+        self.cpu_s += time.process_time() - t
+        self.steps += 1
+        return out
+
+
 def f18_step_us(frame_skip: int, steps: int = 20_000, seed: int = 0) -> float:
     """CPU time (us) per step of the F/A-18 training env in this process, resets included, with
     the actions of an untrained PPO policy (unit normal, clipped to [-1, 1]), as in the timed
@@ -91,6 +113,10 @@ def _f18(frame_skip: int) -> gymnasium.Env:
     return make_env("rl-train", frame_skip=frame_skip, monitor=True)
 
 
+def _f18_timed(frame_skip: int) -> gymnasium.Env:
+    return CPUTimer(_f18(frame_skip))
+
+
 def _zero(episode_steps: int) -> gymnasium.Env:
     from stable_baselines3.common.monitor import Monitor
 
@@ -103,9 +129,17 @@ def _busy(episode_steps: int, busy_us: float) -> gymnasium.Env:
     return Monitor(BusyEnv(episode_steps, busy_us))
 
 
-def time_ppo(make: Any, n_envs: int, steps: int, seed: int = 0, vec_env: str = "subproc") -> float:
+def time_ppo(
+    make: Any,
+    n_envs: int,
+    steps: int,
+    seed: int = 0,
+    vec_env: str = "subproc",
+    read_attr: str | None = None,
+) -> float | tuple[float, list[Any]]:
     """Steps/s of ``PPO.learn(steps)`` on ``n_envs`` copies of ``make()`` in a
-    ``SubprocVecEnv`` (``vec_env="subproc"``) or a ``DummyVecEnv`` (``"dummy"``)."""
+    ``SubprocVecEnv`` (``vec_env="subproc"``) or a ``DummyVecEnv`` (``"dummy"``); with
+    ``read_attr``, also that attribute of every env at the end."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
@@ -128,7 +162,8 @@ def time_ppo(make: Any, n_envs: int, steps: int, seed: int = 0, vec_env: str = "
     try:
         t = time.perf_counter()
         model.learn(total_timesteps=steps)
-        return model.num_timesteps / (time.perf_counter() - t)
+        rate = model.num_timesteps / (time.perf_counter() - t)
+        return rate if read_attr is None else (rate, venv.venv.get_attr(read_attr))
     finally:
         venv.close()
 
@@ -156,6 +191,13 @@ def main() -> None:
         for name, make in makers.items():
             best[name] = max(best[name], time_ppo(make, a.n_envs, a.steps, vec_env=a.vec_env))
     z, f, b = best["zero"], best["f18"], best["busy"]
+    _, worker_us = time_ppo(
+        functools.partial(_f18_timed, a.frame_skip),
+        a.n_envs,
+        a.steps,
+        vec_env=a.vec_env,
+        read_attr="cpu_us_per_step",
+    )
     print(
         f"PPO ({a.n_envs} {a.vec_env} envs, {a.steps} env steps, frame_skip {a.frame_skip}, "
         f"episode {episode} steps; best of {a.repeats})"
@@ -165,6 +207,11 @@ def main() -> None:
     print(
         f"busy env:     {b:8.0f} steps/s  (trivial env + {busy_us:.1f} us busy-wait per step, "
         "the F/A-18 env's in-process CPU time)"
+    )
+    print(
+        "F/A-18 env CPU per step inside training (a fourth run, resets excluded): "
+        + ", ".join(f"{u:.1f}" for u in worker_us)
+        + f" us per env; the in-process loop above: {busy_us:.1f} us with resets"
     )
     print(f"ratio busy / trivial:   {b / z:.3f}  (any env of the F/A-18 env's cost)")
     print(f"ratio F/A-18 / trivial: {f / z:.3f}  (target >= 0.8)")
