@@ -251,7 +251,8 @@ def _floor_cells(runs: _Runs, sid: str) -> str:
     m = runs.m(FLOOR_AGENT, sid)
     if m is None:
         return " - | - |"
-    v, w = m["rms_left_stab_inversion_error_deg"], m["rms_left_stab_inversion_error_settled_deg"]
+    v = m.get("rms_left_stab_inversion_error_deg")
+    w = m.get("rms_left_stab_inversion_error_settled_deg")
     run = "" if m["stable"] else f" ({_stab(m)})"
     return f" {_fmt(v)}{run} | {_fmt(w)} |"
 
@@ -284,7 +285,7 @@ def _claim_grid(
         "not counted: RMS over the whole run (`rms_left_stab_inversion_error_deg`) and over the "
         f"steps at least {_fmt(OUTER_SETTLE_S)} s (the outer loop's design settling time) after "
         "the last command step, i.e. the persistent error without the seconds after the roll-in "
-        "and the 5 g pull-up (`..._settled_deg`, about 84 % of the run). Ratios = "
+        "and the 5 g pull-up (`..._settled_deg`). Ratios = "
         f"{base} / {adapted}. Rule: a member supports the claim when {adapted} flies the whole "
         f"maneuver (`stable`), its settled error is at least {RATIO_TARGET:g} times lower and "
         "its whole-run error is lower (what NN2 adds after a command step is of short duration "
@@ -322,8 +323,8 @@ def _claim_grid(
         ini = initial[sid]
         out.append(
             f"| `{sid}` | {_fmt(ini.get('mach'))} | {_fmt(ini.get('altitude_ft'))} | "
-            f"{_fmt(None if a is None else a[whole])} | {_stab(a)} | "
-            f"{_fmt(None if b is None else b[whole])} | {_stab(b)} | {_fmt(ratio)} | "
+            f"{_fmt(None if a is None else a.get(whole))} | {_stab(a)} | "
+            f"{_fmt(None if b is None else b.get(whole))} | {_stab(b)} | {_fmt(ratio)} | "
             f"{_fmt(None if a is None else a.get(settled))} | "
             f"{_fmt(None if b is None else b.get(settled))} | {_fmt(s_ratio)} | "
             f"{_fmt(None if a is None else a['max_mach'])} |"
