@@ -389,14 +389,7 @@ class CommandAugmentation:
         as 3-tuples and leaves ``T`` in ``self.t_rows`` and its trigonometry in ``self.trig``."""
         cfg = self.config
         dt = cfg.dt_s
-        if self.started:  # psi unwrapped along the episode (_unwrap, inline)
-            d = psi - self.psi_prev
-            if d > math.pi:
-                self.psi_turns -= 2.0 * math.pi
-            elif d < -math.pi:
-                self.psi_turns += 2.0 * math.pi
-        self.psi_prev = psi
-        x = (phi, theta, psi + self.psi_turns)
+        x = (phi, theta, self._unwrap(psi))
         sp, cp = math.sin(phi), math.cos(phi)
         tt, ct = math.tan(theta), math.cos(theta)
         self.trig = (sp, cp, math.sin(theta), ct, tt)
