@@ -2,30 +2,33 @@
 
 Both runs use the shipped PPO settings (``agents.rl.train.DEFAULT_HYPERPARAMETERS["ppo"]``: the
 network, ``n_steps``, ``batch_size``, ``n_epochs``), the same ``--n-envs`` workers
-(``SubprocVecEnv`` as trained, or ``--vec-env dummy``) inside ``VecNormalize`` and the same
-number of env steps (default 20,480 = 5 updates of 2 x 2048). The F/A-18 env is ``rl-train``
-at ``--frame-skip`` (default 4, as trained); the trivial env has the same observation and action
-spaces and episode length and returns zeros. So the ratio is the share of the training time
-that is not spent simulating the aircraft: the target is >= 0.8. Creating the envs and the
-model is not timed; the runs alternate (trivial, F-18, trivial, F-18, ...) and each keeps its
-best of ``--repeats``.
+(``SubprocVecEnv`` as trained, or ``--vec-env dummy``) inside ``VecNormalize``, the same CPU
+pinning as ``nnfc-train`` (by default, with ``SubprocVecEnv`` on Linux: the learner and each
+worker on its own CPU, :mod:`agents.rl.cpus`; ``--no-pin-cpus`` leaves placement to the
+kernel) and the same number of env steps (default 20,480 = 5 updates of 2 x 2048). The F/A-18
+env is ``rl-train`` at ``--frame-skip`` (default 4, as trained); the trivial env has the same
+observation and action spaces and episode length and returns zeros. So the ratio is the share
+of the training time that is not spent simulating the aircraft: the target is >= 0.8.
+Creating the envs and the model is not timed; the runs alternate (trivial, F-18, busy,
+trivial, ...) and each keeps its best of ``--repeats``.
 
 A third run explains the ratio: the trivial env made to busy-wait, at every step, the F/A-18
 env's own CPU time per step (measured in-process first: the wrapped env as trained, resets
 included, under an untrained policy's actions). Any env of that cost gets about the ratio it
 shows. A fourth, untimed run reads the F/A-18 env's CPU time per step inside training (a
-``CPUTimer`` wrapper in each worker): interleaved with the learner it is well above the
-in-process figure, which is what separates the two ratios (most likely the plant's memory
-traffic with cold caches after each wait for the pipe, where the busy-wait has none; not
-measured).
+``CPUTimer`` wrapper in each worker). It is about twice the in-process figure: each worker
+sleeps while the learner works and wakes to cold caches (in-process, sleeping 0.8 ms before
+every step raises the env's step from ~70 to ~170 us on the 2-core VM these figures come
+from), where the busy-wait costs the same warm or cold.
 
     python benchmarks/training_speed.py [--steps 20480] [--n-envs 2] [--repeats 1]
-        [--vec-env subproc|dummy]
+        [--vec-env subproc|dummy] [--no-pin-cpus]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import functools
 import time
@@ -136,20 +139,27 @@ def time_ppo(
     seed: int = 0,
     vec_env: str = "subproc",
     read_attr: str | None = None,
+    pin_cpus: bool | None = None,
 ) -> float | tuple[float, list[Any]]:
     """Steps/s of ``PPO.learn(steps)`` on ``n_envs`` copies of ``make()`` in a
-    ``SubprocVecEnv`` (``vec_env="subproc"``) or a ``DummyVecEnv`` (``"dummy"``); with
+    ``SubprocVecEnv`` (``vec_env="subproc"``) or a ``DummyVecEnv`` (``"dummy"``), pinned as
+    ``nnfc-train`` pins (``pin_cpus``: :func:`agents.rl.cpus.training_layout`); with
     ``read_attr``, also that attribute of every env at the end."""
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
+    from agents.rl.cpus import pinned, pinned_process, training_layout
     from agents.rl.train import DEFAULT_HYPERPARAMETERS, _policy_kwargs
 
     torch.set_num_threads(1)
     hp = copy.deepcopy(DEFAULT_HYPERPARAMETERS["ppo"])
     cls = {"subproc": SubprocVecEnv, "dummy": DummyVecEnv}[vec_env]
-    venv = VecNormalize(cls([make] * n_envs), gamma=hp["gamma"])
+    layout = training_layout(pin_cpus, vec_env, n_envs)
+    fns = [make] * n_envs
+    if layout is not None:
+        fns = [functools.partial(pinned, make, cpu) for cpu in layout[1]]
+    venv = VecNormalize(cls(fns), gamma=hp["gamma"])
     venv.seed(seed)
     model = PPO(
         "MlpPolicy",
@@ -161,7 +171,8 @@ def time_ppo(
     )
     try:
         t = time.perf_counter()
-        model.learn(total_timesteps=steps)
+        with contextlib.nullcontext() if layout is None else pinned_process(layout[0]):
+            model.learn(total_timesteps=steps)
         rate = model.num_timesteps / (time.perf_counter() - t)
         return rate if read_attr is None else (rate, venv.venv.get_attr(read_attr))
     finally:
@@ -175,7 +186,16 @@ def main() -> None:
     ap.add_argument("--frame-skip", type=int, default=4)
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--vec-env", choices=("subproc", "dummy"), default="subproc")
+    ap.add_argument(
+        "--pin-cpus",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="pin learner and workers as nnfc-train does (default: on for subproc on Linux)",
+    )
     a = ap.parse_args()
+    from agents.rl.cpus import training_layout
+
+    layout = training_layout(a.pin_cpus, a.vec_env, a.n_envs)
 
     from nnfc_gym.env import F18Env
 
@@ -189,7 +209,8 @@ def main() -> None:
     best = dict.fromkeys(makers, 0.0)
     for _ in range(a.repeats):
         for name, make in makers.items():
-            best[name] = max(best[name], time_ppo(make, a.n_envs, a.steps, vec_env=a.vec_env))
+            rate = time_ppo(make, a.n_envs, a.steps, vec_env=a.vec_env, pin_cpus=a.pin_cpus)
+            best[name] = max(best[name], rate)
     z, f, b = best["zero"], best["f18"], best["busy"]
     _, worker_us = time_ppo(
         functools.partial(_f18_timed, a.frame_skip),
@@ -197,10 +218,16 @@ def main() -> None:
         a.steps,
         vec_env=a.vec_env,
         read_attr="cpu_us_per_step",
+        pin_cpus=a.pin_cpus,
+    )
+    pinning = (
+        "not pinned"
+        if layout is None
+        else f"pinned: learner on CPU {layout[0]}, workers on CPUs {layout[1]}"
     )
     print(
         f"PPO ({a.n_envs} {a.vec_env} envs, {a.steps} env steps, frame_skip {a.frame_skip}, "
-        f"episode {episode} steps; best of {a.repeats})"
+        f"episode {episode} steps; best of {a.repeats}; {pinning})"
     )
     print(f"trivial env:  {z:8.0f} steps/s")
     print(f"F/A-18 env:   {f:8.0f} steps/s  ({f * a.frame_skip:.0f} plant steps/s)")

@@ -3,7 +3,9 @@ shipped PPO / SAC agents on high-g-turn."""
 
 from __future__ import annotations
 
+import functools
 import json
+import os
 import warnings
 
 import numpy as np
@@ -11,7 +13,7 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
-from agents.rl import policies, train
+from agents.rl import cpus, policies, train
 from agents.rl.policies import RLPolicy, make_ppo, make_sac
 from agents.rl.wrappers import (
     INCREMENT_DEG,
@@ -182,17 +184,25 @@ def _fly_some(policy, steps: int = 300) -> None:
     ],
 )
 def test_train_save_load_fly(tmp_path, algo, extra):
+    affinity = os.sched_getaffinity(0) if cpus.can_pin() else None
     out = tmp_path / algo
     argv = ["--algo", algo, "--timesteps", "1024", "--seed", "1", "--out", str(out)]
     argv += ["--eval-freq", "1024", "--eval-episodes", "1", "--checkpoint-freq", "512"]
     argv += ["--final-eval-episodes", "1", "--no-progress-bar", "--quiet", *extra]
     assert train.main(argv) == 0
+    if affinity is not None:  # the learner's pinning ends with the training
+        assert os.sched_getaffinity(0) == affinity
     rec = json.loads((out / "training.json").read_text())
     for key in train.REQUIRED_KEYS:
         assert key in rec, key
     assert rec["algo"] == algo and rec["seed"] == 1 and rec["timesteps"] >= 1024
     subproc = algo == "ppo" and "dummy" not in extra
     assert rec["vec_env"] == ("SubprocVecEnv" if subproc else "DummyVecEnv")
+    if subproc and cpus.can_pin() and len(os.sched_getaffinity(0)) >= 2:
+        learner, workers = cpus.pin_layout(2, sorted(os.sched_getaffinity(0)))
+        assert rec["cpu_pinning"] == {"learner": learner, "workers": workers}
+    else:
+        assert rec["cpu_pinning"] is None
     assert rec["frame_skip"] == 4 and rec["control_dt_s"] == pytest.approx(4 * 0.0058)
     assert rec["reward"]["termination_penalty"] > 0
     assert rec["steps_per_s"] > 0 and rec["wall_time_s"] > 0
@@ -221,6 +231,53 @@ def test_train_save_load_fly(tmp_path, algo, extra):
         make(path=out, nonsense=1)
     with pytest.raises(ValueError):
         (make_sac if algo == "ppo" else make_ppo)(path=out)
+
+
+# ------------------------------------------------------------------------------ CPU pinning
+def test_pin_layout_puts_the_learner_first_and_workers_cyclically_after_it():
+    assert cpus.pin_layout(2, [0, 1]) == ([0], [1, 0])
+    assert cpus.pin_layout(4, [3, 1, 2]) == ([1], [2, 3, 1, 2])
+    assert cpus.pin_layout(2, [0, 1, 2, 3], learner_cpus=2) == ([0, 1], [2, 3])
+    assert cpus.pin_layout(2, [0, 1], learner_cpus=4) == ([0], [1, 0])  # one left to workers
+    assert cpus.pin_layout(3, [5]) == ([5], [5, 5, 5])
+    with pytest.raises(ValueError, match="no CPUs"):
+        cpus.pin_layout(2, [])
+
+
+def test_training_layout_defaults_and_refusals():
+    assert cpus.training_layout(False, "subproc", 2) is None
+    assert cpus.training_layout(None, "dummy", 2) is None
+    with pytest.raises(ValueError, match="vec_env='subproc'"):
+        cpus.training_layout(True, "dummy", 2)
+    if cpus.can_pin() and len(os.sched_getaffinity(0)) >= 2:
+        here = sorted(os.sched_getaffinity(0))
+        assert cpus.training_layout(None, "subproc", 2) == cpus.pin_layout(2, here)
+
+
+@pytest.mark.skipif(not cpus.can_pin(), reason="no sched_setaffinity on this platform")
+def test_pinned_workers_and_learner_run_where_the_layout_says():
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    from agents.rl.wrappers import env_factory
+
+    here = os.sched_getaffinity(0)
+    learner, workers = cpus.pin_layout(2, sorted(here))
+    venv = SubprocVecEnv([functools.partial(cpus.pinned, env_factory(), c) for c in workers])
+    try:
+        for proc, cpu in zip(venv.processes, workers, strict=True):
+            status = open(f"/proc/{proc.pid}/status").read()
+            allowed = next(ln for ln in status.splitlines() if ln.startswith("Cpus_allowed_list"))
+            assert allowed.split(":")[1].strip() == str(cpu)
+        venv.reset()
+        venv.step(np.zeros((2, 3), dtype=np.float32))
+        with cpus.pinned_process(learner):
+            assert os.sched_getaffinity(0) == set(learner)
+        assert os.sched_getaffinity(0) == here
+        with pytest.raises(RuntimeError), cpus.pinned_process(learner):
+            raise RuntimeError("restored on an exception too")
+        assert os.sched_getaffinity(0) == here
+    finally:
+        venv.close()
 
 
 # --------------------------------------------------------------------------- shipped agents

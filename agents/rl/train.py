@@ -1,16 +1,17 @@
 """``nnfc-train``: train the PPO / SAC baselines on the ``rl-train`` scenario.
 
     nnfc-train --algo ppo --timesteps 1000000 --seed 0 --out runs/ppo [--n-envs 2]
-               [--vec-env subproc|dummy] [--frame-skip 4] [--eval-freq 50000]
-               [--set KEY=VALUE ...]
+               [--vec-env subproc|dummy] [--no-pin-cpus] [--frame-skip 4]
+               [--eval-freq 50000] [--set KEY=VALUE ...]
     python -m agents.rl.train --algo sac --timesteps 200000 --out runs/sac
 
 Training: ``rl-train`` (random initial condition, random p / nz command segments, no failures)
 with ``frame_skip`` plant steps per decision (default 4: 0.0232 s, 43 Hz), in ``SubprocVecEnv``
-(PPO, ``--n-envs`` processes) or ``DummyVecEnv`` (SAC, one env; or PPO with ``--vec-env
-dummy``, faster on 2 cores), inside ``VecNormalize``
-(running observation normalisation; PPO's reward scaled by the running return std, SAC's by a
-fixed 0.1).
+(PPO, ``--n-envs`` processes, each pinned to a CPU beside the learner's:
+:mod:`agents.rl.cpus`, ``--no-pin-cpus`` to leave placement to the kernel) or ``DummyVecEnv``
+(SAC, one env; or PPO with ``--vec-env dummy``), inside ``VecNormalize`` (running
+observation normalisation; PPO's reward scaled by the running return std, SAC's by a fixed
+0.1).
 The agent's action is an increment on the surfaces' current positions (symmetric and
 differential stabilator, rudder: :class:`agents.rl.wrappers.IncrementalActions`), so a zero
 action holds the surfaces and the policy acts through the surface rates (integral action).
@@ -40,6 +41,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import copy
+import functools
 import importlib.util
 import json
 import math
@@ -55,6 +57,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from agents.rl.cpus import pinned, pinned_process, training_layout
 
 __all__ = ["DEFAULT_HYPERPARAMETERS", "REQUIRED_KEYS", "fly", "main", "train"]
 
@@ -457,6 +461,7 @@ def train(
     final_eval_episodes: int = 5,
     overrides: dict[str, Any] | None = None,
     torch_threads: int = 1,
+    pin_cpus: bool | None = None,
     progress_bar: bool | None = None,
     verbose: int = 1,
 ) -> dict[str, Any]:
@@ -465,7 +470,10 @@ def train(
     (``SubprocVecEnv``, one process per env: the default for PPO with several envs) or
     ``"dummy"`` (``DummyVecEnv``, the envs in turn in this process: the default otherwise, and
     the faster choice on a 2-core machine, where the workers' pipe round trips cost more than
-    the simulation; ``benchmarks/training_speed.py --vec-env``). ``eval_freq`` and
+    the simulation; ``benchmarks/training_speed.py --vec-env``). ``pin_cpus`` (``SubprocVecEnv``
+    only; default: on where the platform can pin and there are two or more CPUs): the learner
+    on its own CPU(s) and each worker on one (:mod:`agents.rl.cpus`; the caller's affinity is
+    restored at the end). ``eval_freq`` and
     ``checkpoint_freq`` are in env steps (0: off); ``overrides``: hyperparameters (dotted keys
     for nested ones, e.g. ``policy_kwargs.net_arch``)."""
     import stable_baselines3
@@ -520,6 +528,10 @@ def train(
         )
         for i in range(n_envs)
     ]
+    layout = training_layout(pin_cpus, vec_env, n_envs, max(1, int(torch_threads)))
+    if layout is not None:
+        fns = [functools.partial(pinned, fn, cpu) for fn, cpu in zip(fns, layout[1], strict=True)]
+    # the workers start here, before the learner is pinned (they must not inherit its CPUs)
     raw = SubprocVecEnv(fns) if vec_env == "subproc" else DummyVecEnv(fns)
     raw.seed(seed)
     venv = VecNormalize(
@@ -605,12 +617,13 @@ def train(
             flush=True,
         )
     t0 = time.perf_counter()
-    model.learn(
-        total_timesteps=int(timesteps),
-        callback=CallbackList(callbacks),
-        progress_bar=progress_bar,
-        tb_log_name=algo,
-    )
+    with contextlib.nullcontext() if layout is None else pinned_process(layout[0]):
+        model.learn(
+            total_timesteps=int(timesteps),
+            callback=CallbackList(callbacks),
+            progress_bar=progress_bar,
+            tb_log_name=algo,
+        )
     wall = time.perf_counter() - t0
     done_steps = int(model.num_timesteps)
     save_model(model, out / "model.zip")
@@ -630,6 +643,7 @@ def train(
         "timesteps_requested": int(timesteps),
         "n_envs": n_envs,
         "vec_env": type(raw).__name__,
+        "cpu_pinning": None if layout is None else {"learner": layout[0], "workers": layout[1]},
         "frame_skip": frame_skip,
         "plant_dt_s": plant_dt_s,
         "control_dt_s": plant_dt_s * frame_skip,
@@ -757,6 +771,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ap.add_argument("--torch-threads", type=int, default=1)
     ap.add_argument(
+        "--pin-cpus",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="pin the learner and each SubprocVecEnv worker to its own CPU (default: on with "
+        "SubprocVecEnv on Linux with 2+ CPUs; ~25%% faster PPO on 2 cores)",
+    )
+    ap.add_argument(
         "--progress-bar",
         action=argparse.BooleanOptionalAction,
         default=None,
@@ -794,6 +815,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         final_eval_episodes=a.final_eval_episodes,
         overrides=overrides,
         torch_threads=a.torch_threads,
+        pin_cpus=a.pin_cpus,
         progress_bar=a.progress_bar,
         verbose=0 if a.quiet else 1,
     )

@@ -1,0 +1,82 @@
+"""CPU pinning for ``SubprocVecEnv`` training: the learner on its own CPUs, each env worker on one.
+
+On a machine with few cores the kernel tends to wake both env workers of a PPO step on the
+CPU that sent them the actions, so they run one after the other instead of side by side
+(measured on a 2-core VM: the two workers' steps overlapped 54 of ~160 us unpinned, 108 of
+~140 us pinned, and PPO training ran ~25 % faster; ``benchmarks/training_speed.py --no-pin``).
+Pinning fixes who runs where: the learner takes the first ``learner_cpus`` CPUs and worker
+``i`` the CPU ``learner_cpus + i`` (cyclically), so with 2 CPUs the learner and worker 1 share
+CPU 0 (worker 1 runs there when the learner blocks waiting for the results) and worker 0 has
+CPU 1. Linux only (``os.sched_setaffinity``); elsewhere :func:`can_pin` is False.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+__all__ = ["can_pin", "pin_layout", "pinned", "pinned_process", "training_layout"]
+
+
+def can_pin() -> bool:
+    """Whether this platform can pin processes to CPUs (``os.sched_setaffinity``)."""
+    return hasattr(os, "sched_setaffinity") and hasattr(os, "sched_getaffinity")
+
+
+def pin_layout(
+    n_workers: int, cpus: Sequence[int], learner_cpus: int = 1
+) -> tuple[list[int], list[int]]:
+    """``(learner, workers)``: the CPUs of the learner process (the first ``learner_cpus`` of
+    ``cpus``, at least one and leaving one for the workers when there are two or more) and one
+    CPU per worker, cyclically from the CPU after the learner's. ``cpus``: the CPU ids to use
+    (e.g. ``sorted(os.sched_getaffinity(0))``)."""
+    cpus = sorted(int(c) for c in cpus)
+    if not cpus:
+        raise ValueError("no CPUs to pin to")
+    if n_workers < 0:
+        raise ValueError(f"n_workers must be >= 0, got {n_workers}")
+    n = len(cpus)
+    k = max(1, min(int(learner_cpus), n - 1 if n > 1 else 1))
+    return cpus[:k], [cpus[(k + i) % n] for i in range(n_workers)]
+
+
+def training_layout(
+    pin_cpus: bool | None, vec_env: str, n_envs: int, learner_cpus: int = 1
+) -> tuple[list[int], list[int]] | None:
+    """The pinning ``nnfc-train`` uses: :func:`pin_layout` over this process's CPUs, or None
+    (no pinning). ``pin_cpus=None`` (the default) pins ``SubprocVecEnv`` workers
+    (``vec_env="subproc"``) where :func:`can_pin` and two or more CPUs are available;
+    ``True`` insists (``ValueError`` if it cannot: not ``"subproc"``, or no
+    ``sched_setaffinity``); ``False`` never pins."""
+    if pin_cpus is False:
+        return None
+    if pin_cpus is None:
+        if vec_env != "subproc" or not can_pin() or len(os.sched_getaffinity(0)) < 2:
+            return None
+    elif vec_env != "subproc":
+        raise ValueError("pin_cpus pins SubprocVecEnv workers; it needs vec_env='subproc'")
+    elif not can_pin():
+        raise ValueError("pin_cpus: this platform cannot pin processes (no sched_setaffinity)")
+    return pin_layout(n_envs, sorted(os.sched_getaffinity(0)), learner_cpus)
+
+
+def pinned(make: Callable[[], Any], cpu: int) -> Any:
+    """Pin this process to ``cpu``, then return ``make()``. Used as
+    ``functools.partial(pinned, make, cpu)``: a picklable env factory that pins the
+    ``SubprocVecEnv`` worker it runs in."""
+    os.sched_setaffinity(0, {int(cpu)})
+    return make()
+
+
+@contextlib.contextmanager
+def pinned_process(cpus: Sequence[int]) -> Iterator[None]:
+    """Pin this process to ``cpus`` for the ``with`` block; the previous affinity is restored
+    on exit (also on an exception)."""
+    before = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {int(c) for c in cpus})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, before)
