@@ -17,12 +17,12 @@ env's own CPU time per step (measured in-process first: the wrapped env as train
 included, under an untrained policy's actions). Any env of that cost gets about the ratio it
 shows. A fourth, untimed run reads the F/A-18 env's CPU time per step inside training (a
 ``CPUTimer`` wrapper in each worker). It is about twice the in-process figure: each worker
-sleeps while the learner works and wakes to cold caches (in-process, sleeping 0.8 ms before
-every step raises the env's step from ~70 to ~170 us on the 2-core VM these figures come
-from), where the busy-wait costs the same warm or cold.
+sleeps while the learner works and wakes to cold caches, where the busy-wait costs the same
+warm or cold. The last measurement shows it without the learner: the env in-process again,
+sleeping ``SLEEP_S`` before every step.
 
     python benchmarks/training_speed.py [--steps 20480] [--n-envs 2] [--repeats 1]
-        [--vec-env subproc|dummy] [--no-pin-cpus]
+        [--vec-env subproc|dummy] [--no-pin-cpus] [--loop-steps 20000]
 """
 
 from __future__ import annotations
@@ -37,6 +37,10 @@ from typing import Any
 import gymnasium
 import numpy as np
 from gymnasium import spaces
+
+SLEEP_S = 0.8e-3
+"""Sleep (s) before each step in the cold in-process measurement: about the learner's time per
+PPO step with 2 envs on 2 cores, while a worker waits."""
 
 
 class ZeroEnv(gymnasium.Env):
@@ -94,20 +98,32 @@ class CPUTimer(gymnasium.Wrapper):
         return out
 
 
-def f18_step_us(frame_skip: int, steps: int = 20_000, seed: int = 0) -> float:
+def f18_step_us(frame_skip: int, steps: int = 20_000, seed: int = 0, sleep_s: float = 0.0) -> float:
     """CPU time (us) per step of the F/A-18 training env in this process, resets included, with
     the actions of an untrained PPO policy (unit normal, clipped to [-1, 1]), as in the timed
-    runs."""
+    runs. With ``sleep_s`` > 0 the process sleeps that long (s) before every step, as a
+    training worker waits for the learner, and only the steps are timed."""
     env = _f18(frame_skip)
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
     actions = np.clip(rng.standard_normal((steps, 3)), -1.0, 1.0).astype(np.float32)
-    t = time.process_time()
+    clock = time.process_time
+    if sleep_s > 0.0:
+        cpu = 0.0
+        for a in actions:
+            time.sleep(sleep_s)
+            t = clock()
+            _, _, terminated, truncated, _ = env.step(a)
+            if terminated or truncated:
+                env.reset()
+            cpu += clock() - t
+        return cpu / steps * 1e6
+    t = clock()
     for a in actions:
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    return (time.process_time() - t) / steps * 1e6
+    return (clock() - t) / steps * 1e6
 
 
 def _f18(frame_skip: int) -> gymnasium.Env:
@@ -185,6 +201,12 @@ def main() -> None:
     ap.add_argument("--n-envs", type=int, default=2)
     ap.add_argument("--frame-skip", type=int, default=4)
     ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument(
+        "--loop-steps",
+        type=int,
+        default=20_000,
+        help="env steps of the in-process measurement (a quarter of them for the cold one)",
+    )
     ap.add_argument("--vec-env", choices=("subproc", "dummy"), default="subproc")
     ap.add_argument(
         "--pin-cpus",
@@ -200,7 +222,8 @@ def main() -> None:
     from nnfc_gym.env import F18Env
 
     episode = F18Env("rl-train", frame_skip=a.frame_skip).max_episode_steps
-    busy_us = f18_step_us(a.frame_skip)
+    busy_us = f18_step_us(a.frame_skip, steps=a.loop_steps)
+    cold_us = f18_step_us(a.frame_skip, steps=max(a.loop_steps // 4, 1), sleep_s=SLEEP_S)
     makers = {
         "zero": functools.partial(_zero, episode),
         "f18": functools.partial(_f18, a.frame_skip),
@@ -239,6 +262,10 @@ def main() -> None:
         "F/A-18 env CPU per step inside training (a fourth run, resets excluded): "
         + ", ".join(f"{u:.1f}" for u in worker_us)
         + f" us per env; the in-process loop above: {busy_us:.1f} us with resets"
+    )
+    print(
+        f"F/A-18 env CPU per step in-process with a {SLEEP_S * 1e3:g} ms sleep before each step "
+        f"(cold caches, as in a worker): {cold_us:.1f} us"
     )
     print(f"ratio busy / trivial:   {b / z:.3f}  (any env of the F/A-18 env's cost)")
     print(f"ratio F/A-18 / trivial: {f / z:.3f}  (target >= 0.8)")

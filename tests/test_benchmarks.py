@@ -1,0 +1,34 @@
+"""The speed benchmarks run end to end on short budgets and print what they promise (their
+figures are not asserted: speed goals live in the benchmarks, not in tests)."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_training_speed_prints_the_ratio_and_its_explanation():
+    pytest.importorskip("stable_baselines3")
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "training_speed.py"), "--steps", "1024",
+         "--loop-steps", "400"],
+        capture_output=True, text=True, timeout=600, check=True,
+    ).stdout  # fmt: skip
+    rates = {
+        name: float(m.group(1))
+        for name in ("trivial env", "F/A-18 env", "busy env")
+        if (m := re.search(rf"^{name}:\s+(\d+) steps/s", out, re.M))
+    }
+    assert len(rates) == 3 and all(r > 0 for r in rates.values()), out
+    ratio = float(re.search(r"ratio F/A-18 / trivial:\s+([\d.]+)", out).group(1))
+    assert ratio == pytest.approx(rates["F/A-18 env"] / rates["trivial env"], abs=2e-3)
+    worker_us = re.search(r"inside training .*?: ([\d.]+), ([\d.]+) us per env", out)
+    assert worker_us and all(float(u) > 0 for u in worker_us.groups()), out
+    assert re.search(r"0\.8 ms sleep before each step .*: [\d.]+ us", out), out
+    assert ("pinned: learner on CPU" in out) or ("not pinned" in out), out
