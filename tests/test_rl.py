@@ -214,6 +214,7 @@ def test_train_save_load_fly(tmp_path, algo, extra):
         assert ev["rms_p_error_deg_s"] > 0.0 and ev["rms_nz_error_g"] > 0.0
     assert rec["final_evaluation"]["high-g-turn"]["end_reason"] is not None
     assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    assert list((out / "tb").glob("*/events.out.tfevents.*")), "no TensorBoard log"
     checkpoints = sorted(
         (out / "checkpoints").glob(f"{algo}_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1])
     )
