@@ -21,7 +21,7 @@ sleeps while the learner works and wakes to cold caches, where the busy-wait cos
 warm or cold. The last measurement shows it without the learner: the env in-process again,
 sleeping ``SLEEP_S`` before every step.
 
-    python benchmarks/training_speed.py [--steps 20480] [--n-envs 2] [--repeats 1]
+    python benchmarks/training_speed.py [--steps 20480] [--n-envs 2] [--repeats 3]
         [--vec-env subproc|dummy] [--no-pin-cpus] [--loop-steps 20000]
 """
 
@@ -200,7 +200,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=20_480, help="env steps per timed run")
     ap.add_argument("--n-envs", type=int, default=2)
     ap.add_argument("--frame-skip", type=int, default=4)
-    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--repeats", type=int, default=3, help="timed runs of each env (best kept)")
     ap.add_argument(
         "--loop-steps",
         type=int,
