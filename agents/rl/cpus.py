@@ -1,9 +1,9 @@
 """CPU pinning for ``SubprocVecEnv`` training: the learner on its own CPUs, each env worker on one.
 
-On a machine with few cores the kernel tends to wake both env workers of a PPO step on the
-CPU that sent them the actions, so they run one after the other instead of side by side
-(measured on a 2-core VM: the two workers' steps overlapped 54 of ~160 us unpinned, 108 of
-~140 us pinned, and PPO training ran ~25 % faster; ``benchmarks/training_speed.py --no-pin``).
+Left to itself, the kernel of the 2-core VM these figures come from often ran both env workers
+of a PPO step on one CPU, one after the other instead of side by side: timestamping each
+worker's steps in a PPO run, they overlapped 54 of ~160 us unpinned and 108 of ~140 us
+pinned, and ``nnfc-train`` ran 1.1-1.2x faster pinned than with ``--no-pin-cpus``.
 Pinning fixes who runs where: the learner takes the first ``learner_cpus`` CPUs and worker
 ``i`` the CPU ``learner_cpus + i`` (cyclically), so with 2 CPUs the learner and worker 1 share
 CPU 0 (worker 1 runs there when the learner blocks waiting for the results) and worker 0 has

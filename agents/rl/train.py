@@ -775,7 +775,7 @@ def build_parser() -> argparse.ArgumentParser:
         action=argparse.BooleanOptionalAction,
         default=None,
         help="pin the learner and each SubprocVecEnv worker to its own CPU (default: on with "
-        "SubprocVecEnv on Linux with 2+ CPUs; ~25%% faster PPO on 2 cores)",
+        "SubprocVecEnv on Linux with 2+ CPUs; PPO 1.1-1.2x faster on 2 cores)",
     )
     ap.add_argument(
         "--progress-bar",
