@@ -32,3 +32,14 @@ def test_training_speed_prints_the_ratio_and_its_explanation():
     assert worker_us and all(float(u) > 0 for u in worker_us.groups()), out
     assert re.search(r"0\.8 ms sleep before each step .*: [\d.]+ us", out), out
     assert ("pinned: learner on CPU" in out) or ("not pinned" in out), out
+
+
+def test_worker_overlap_prints_both_placements():
+    pytest.importorskip("stable_baselines3")
+    out = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "worker_overlap.py"), "--steps", "1024"],
+        capture_output=True, text=True, timeout=600, check=True,
+    ).stdout  # fmt: skip
+    rows = re.findall(r"^\s*(pinned|not pinned): .*both stepping (\d+) us \((\d+)%", out, re.M)
+    assert [r[0] for r in rows] == ["pinned", "not pinned"], out
+    assert all(0 <= int(pct) <= 100 for _, _, pct in rows), out

@@ -1,9 +1,10 @@
 """CPU pinning for ``SubprocVecEnv`` training: the learner on its own CPUs, each env worker on one.
 
 Left to itself, the kernel of the 2-core VM these figures come from often ran both env workers
-of a PPO step on one CPU, one after the other instead of side by side: timestamping each
-worker's steps in a PPO run, they overlapped 54 of ~160 us unpinned and 108 of ~140 us
-pinned, and ``nnfc-train`` ran 1.1-1.2x faster pinned than with ``--no-pin-cpus``.
+of a PPO step on one CPU, one after the other instead of side by side: the workers' steps
+overlapped for 36-44 % of their time unpinned and 76-77 % pinned
+(``benchmarks/worker_overlap.py``), and ``nnfc-train`` ran 1.1-1.2x faster pinned than with
+``--no-pin-cpus``.
 Pinning fixes who runs where: the learner takes the first ``learner_cpus`` CPUs and worker
 ``i`` the CPU ``learner_cpus + i`` (cyclically), so with 2 CPUs the learner and worker 1 share
 CPU 0 (worker 1 runs there when the learner blocks waiting for the results) and worker 0 has
