@@ -125,6 +125,23 @@ def test_incremental_action_moves_surfaces_from_their_positions():
     assert np.all(np.abs(incremental_to_env_action(np.full(3, 1e3), obs)) <= 1.0)
 
 
+def test_incremental_wrapper_fast_path_is_bit_identical_to_the_array_function():
+    """IncrementalActions' one-action path (Python floats) gives the very bits of
+    incremental_to_env_action, for float32 and float64 actions inside and beyond [-1, 1]."""
+    from agents.rl.wrappers import _incremental_one
+
+    rng = np.random.default_rng(3)
+    obs = rng.uniform(-40.0, 40.0, size=(500, 22)).astype(np.float32)
+    for dtype in (np.float32, np.float64):
+        acts = (rng.standard_normal((500, 3)) * 1.5).astype(dtype)
+        for a, o in zip(acts, obs, strict=True):
+            fast = _incremental_one(a, o, INCREMENT_DEG)
+            ref = incremental_to_env_action(a, o)
+            assert fast.dtype == np.float32 and fast.tobytes() == ref.tobytes()
+        fast = _incremental_one(list(acts[0]), obs[0], INCREMENT_DEG)  # a list works too
+        assert fast.tobytes() == incremental_to_env_action(acts[0], obs[0]).tobytes()
+
+
 def test_held_policy_at_frame_skip_1_flies_as_trained_at_frame_skip_4():
     """RLPolicy with hold 4 on a frame_skip 1 env makes the same decisions on the same states as
     the network on the training env (IncrementalActions over frame_skip 4)."""

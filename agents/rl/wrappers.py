@@ -90,11 +90,13 @@ def _incremental_one(
 ) -> np.ndarray:
     """:func:`incremental_to_env_action` for one ``(3,)`` action, in Python floats (the same
     float64 operations in the same order, so bit-identical; a third of the numpy cost)."""
-    a0, a1, a2 = (min(max(float(x), -1.0), 1.0) for x in action)
+    a0, a1, a2 = action.tolist() if type(action) is np.ndarray else map(float, action)
+    a0 = -1.0 if a0 < -1.0 else (1.0 if a0 > 1.0 else a0)
+    a1 = -1.0 if a1 < -1.0 else (1.0 if a1 > 1.0 else a1)
+    a2 = -1.0 if a2 < -1.0 else (1.0 if a2 > 1.0 else a2)
     ks, kd, kr = increment_deg
     sym, diff = ks * a0, kd * a1
-    i = _I_LEFT
-    p0, p1, p2 = float(observation[i]), float(observation[i + 1]), float(observation[i + 2])
+    p0, p1, p2 = observation[_I_LEFT : _I_LEFT + 3].tolist()
     (c0, c1, c2), (h0, h1, h2) = _CENTER_F, _HALF_F
     e0 = (p0 + (sym + diff) - c0) / h0
     e1 = (p1 + (sym - diff) - c1) / h1
