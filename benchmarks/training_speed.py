@@ -28,7 +28,6 @@ sleeping ``SLEEP_S`` before every step.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import copy
 import functools
 import time
@@ -165,17 +164,14 @@ def time_ppo(
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
-    from agents.rl.cpus import pinned, pinned_process, training_layout
+    from agents.rl.cpus import learner_pinned, pinned_factories, training_layout
     from agents.rl.train import DEFAULT_HYPERPARAMETERS, _policy_kwargs
 
     torch.set_num_threads(1)
     hp = copy.deepcopy(DEFAULT_HYPERPARAMETERS["ppo"])
     cls = {"subproc": SubprocVecEnv, "dummy": DummyVecEnv}[vec_env]
     layout = training_layout(pin_cpus, vec_env, n_envs)
-    fns = [make] * n_envs
-    if layout is not None:
-        fns = [functools.partial(pinned, make, cpu) for cpu in layout[1]]
-    venv = VecNormalize(cls(fns), gamma=hp["gamma"])
+    venv = VecNormalize(cls(pinned_factories([make] * n_envs, layout)), gamma=hp["gamma"])
     venv.seed(seed)
     model = PPO(
         "MlpPolicy",
@@ -187,7 +183,7 @@ def time_ppo(
     )
     try:
         t = time.perf_counter()
-        with contextlib.nullcontext() if layout is None else pinned_process(layout[0]):
+        with learner_pinned(layout):
             model.learn(total_timesteps=steps)
         rate = model.num_timesteps / (time.perf_counter() - t)
         return rate if read_attr is None else (rate, venv.venv.get_attr(read_attr))

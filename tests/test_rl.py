@@ -3,7 +3,6 @@ shipped PPO / SAC agents on high-g-turn."""
 
 from __future__ import annotations
 
-import functools
 import json
 import os
 import warnings
@@ -279,8 +278,10 @@ def test_pinned_workers_and_learner_run_where_the_layout_says():
     from agents.rl.wrappers import env_factory
 
     here = os.sched_getaffinity(0)
-    learner, workers = cpus.pin_layout(2, sorted(here))
-    venv = SubprocVecEnv([functools.partial(cpus.pinned, env_factory(), c) for c in workers])
+    layout = learner, workers = cpus.pin_layout(2, sorted(here))
+    fns = [env_factory(), env_factory()]
+    assert cpus.pinned_factories(fns, None) == fns
+    venv = SubprocVecEnv(cpus.pinned_factories(fns, layout))
     try:
         for proc, cpu in zip(venv.processes, workers, strict=True):
             status = open(f"/proc/{proc.pid}/status").read()
@@ -288,9 +289,11 @@ def test_pinned_workers_and_learner_run_where_the_layout_says():
             assert allowed.split(":")[1].strip() == str(cpu)
         venv.reset()
         venv.step(np.zeros((2, 3), dtype=np.float32))
-        with cpus.pinned_process(learner):
+        with cpus.learner_pinned(layout):
             assert os.sched_getaffinity(0) == set(learner)
         assert os.sched_getaffinity(0) == here
+        with cpus.learner_pinned(None):
+            assert os.sched_getaffinity(0) == here
         with pytest.raises(RuntimeError), cpus.pinned_process(learner):
             raise RuntimeError("restored on an exception too")
         assert os.sched_getaffinity(0) == here

@@ -14,11 +14,20 @@ CPU 1. Linux only (``os.sched_setaffinity``); elsewhere :func:`can_pin` is False
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-__all__ = ["can_pin", "pin_layout", "pinned", "pinned_process", "training_layout"]
+__all__ = [
+    "can_pin",
+    "learner_pinned",
+    "pin_layout",
+    "pinned",
+    "pinned_factories",
+    "pinned_process",
+    "training_layout",
+]
 
 
 def can_pin() -> bool:
@@ -69,6 +78,24 @@ def pinned(make: Callable[[], Any], cpu: int) -> Any:
     ``SubprocVecEnv`` worker it runs in."""
     os.sched_setaffinity(0, {int(cpu)})
     return make()
+
+
+def pinned_factories(
+    fns: Sequence[Callable[[], Any]], layout: tuple[list[int], list[int]] | None
+) -> list[Callable[[], Any]]:
+    """The env factories of a ``SubprocVecEnv``, each pinning its worker to its CPU of
+    ``layout`` (:func:`training_layout`); unchanged for ``layout=None``."""
+    if layout is None:
+        return list(fns)
+    return [functools.partial(pinned, fn, cpu) for fn, cpu in zip(fns, layout[1], strict=True)]
+
+
+def learner_pinned(
+    layout: tuple[list[int], list[int]] | None,
+) -> contextlib.AbstractContextManager[None]:
+    """:func:`pinned_process` on the learner's CPUs of ``layout``; a no-op for None. Enter it
+    after the ``SubprocVecEnv`` has started its workers, so they do not inherit the CPUs."""
+    return contextlib.nullcontext() if layout is None else pinned_process(layout[0])
 
 
 @contextlib.contextmanager

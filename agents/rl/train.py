@@ -41,7 +41,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import copy
-import functools
 import importlib.util
 import json
 import math
@@ -58,7 +57,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.rl.cpus import pinned, pinned_process, training_layout
+from agents.rl.cpus import learner_pinned, pinned_factories, training_layout
 
 __all__ = ["DEFAULT_HYPERPARAMETERS", "REQUIRED_KEYS", "fly", "main", "train"]
 
@@ -529,8 +528,7 @@ def train(
         for i in range(n_envs)
     ]
     layout = training_layout(pin_cpus, vec_env, n_envs, max(1, int(torch_threads)))
-    if layout is not None:
-        fns = [functools.partial(pinned, fn, cpu) for fn, cpu in zip(fns, layout[1], strict=True)]
+    fns = pinned_factories(fns, layout)
     # the workers start here, before the learner is pinned (they must not inherit its CPUs)
     raw = SubprocVecEnv(fns) if vec_env == "subproc" else DummyVecEnv(fns)
     raw.seed(seed)
@@ -617,7 +615,7 @@ def train(
             flush=True,
         )
     t0 = time.perf_counter()
-    with contextlib.nullcontext() if layout is None else pinned_process(layout[0]):
+    with learner_pinned(layout):
         model.learn(
             total_timesteps=int(timesteps),
             callback=CallbackList(callbacks),
