@@ -74,6 +74,8 @@ is ever passed to ``eval``.
 ------------------------------------------------------------------------
 ==================  ==================  =====  =======  =======================================
 segment_s           number or [lo, hi]  s      req.     each segment's length; lo >= dt_s
+p_segment_s         number or [lo, hi]  s      -        p on its own timeline of these lengths
+nz_segment_s        number or [lo, hi]  s      -        nz on its own timeline of these lengths
 p_deg_s             number or [lo, hi]  deg/s  req.     -400 .. 400
 nz_g                number or [lo, hi]  g      req.     -10 .. 15
 p_zero_probability  number              -      0        0 .. 1: chance a segment has p = 0
@@ -81,7 +83,10 @@ nz_one_probability  number              -      0        0 .. 1: chance a segment
 ==================  ==================  =====  =======  =======================================
 
 Segments are drawn one after another until they cover ``duration_s``; at most 10,000 may be
-needed (``duration_s / segment_s`` low end), so that a reset always ends quickly.
+needed (``duration_s / segment_s`` low end), so that a reset always ends quickly. With
+``p_segment_s`` and/or ``nz_segment_s`` that command changes on its own timeline (the other
+keeps ``segment_s``; with both, ``segment_s`` is refused as unused), and the segments are the
+intervals between either timeline's changes (the bound counts both timelines).
 
 [[failures]]
 ------------
@@ -368,31 +373,82 @@ class CommandSegment:
 
 @dataclass(frozen=True, slots=True)
 class RandomCommands:
-    """A distribution of command timelines: segment length (s), p (deg/s) and nz (g) ranges."""
+    """A distribution of command timelines: segment length (s), p (deg/s) and nz (g) ranges.
 
-    segment_s: Range
+    ``p_segment_s`` / ``nz_segment_s`` (s), when given, time that command on its own
+    timeline (the other keeps ``segment_s``), so a short roll and a long pull can overlap;
+    with neither, one length is drawn per segment for both. ``segment_s`` is None only when
+    both are given."""
+
+    segment_s: Range | None
     p_deg_s: Range
     nz_g: Range
     p_zero_probability: float = 0.0
     nz_one_probability: float = 0.0
+    p_segment_s: Range | None = None
+    nz_segment_s: Range | None = None
+
+    @property
+    def lengths(self) -> tuple[Range, Range] | tuple[Range]:
+        """The segment lengths drawn (s): ``(p's, nz's)`` on separate timelines, else
+        ``(segment_s,)``."""
+        if self.p_segment_s is None and self.nz_segment_s is None:
+            return (self.segment_s,)
+        return (self.p_segment_s or self.segment_s, self.nz_segment_s or self.segment_s)
+
+    def most_segments(self, duration_s: float) -> float:
+        """The most segments a draw covering ``duration_s`` (s) may need."""
+        return sum(duration_s / length.low for length in self.lengths)
 
     def draw(self, rng: np.random.Generator, duration_s: float) -> tuple[CommandSegment, ...]:
         """Segments covering ``duration_s``, ending at absolute times; the last holds.
         ``ValueError`` if more than `MAX_RANDOM_SEGMENTS` could be needed."""
-        if duration_s / self.segment_s.low > MAX_RANDOM_SEGMENTS:
+        if self.most_segments(duration_s) > MAX_RANDOM_SEGMENTS:
+            lows = " and ".join(f"{length.low:g} s" for length in self.lengths)
             raise ValueError(
-                f"covering {duration_s:g} s with segments from {self.segment_s.low:g} s may "
+                f"covering {duration_s:g} s with segments from {lows} may "
                 f"take more than {MAX_RANDOM_SEGMENTS} segments"
             )
-        segments: list[CommandSegment] = []
-        t = 0.0
-        while t < duration_s:
-            t += self.segment_s.draw(rng)
-            p = 0.0 if rng.random() < self.p_zero_probability else self.p_deg_s.draw(rng)
-            nz = 1.0 if rng.random() < self.nz_one_probability else self.nz_g.draw(rng)
-            segments.append(CommandSegment(p_deg_s=p, nz_g=nz, end_time_s=t))
+
+        def p() -> float:
+            return 0.0 if rng.random() < self.p_zero_probability else self.p_deg_s.draw(rng)
+
+        def nz() -> float:
+            return 1.0 if rng.random() < self.nz_one_probability else self.nz_g.draw(rng)
+
+        lengths = self.lengths
+        if len(lengths) == 1:
+            held = _held(rng, lengths[0], duration_s, lambda: (p(), nz()))
+            segments = [CommandSegment(p_deg_s=a, nz_g=b, end_time_s=t) for t, (a, b) in held]
+        else:
+            segments = _merged(_held(rng, lengths[0], duration_s, p),
+                               _held(rng, lengths[1], duration_s, nz), duration_s)  # fmt: skip
         segments[-1] = replace(segments[-1], end_time_s=None)
         return tuple(segments)
+
+
+def _held(rng: np.random.Generator, length: Range, duration_s: float, value) -> list[tuple]:
+    """``(end_time_s, value())`` pieces of lengths drawn from ``length`` (s) until they cover
+    ``duration_s`` (s); each piece draws its length, then its value."""
+    out, t = [], 0.0
+    while t < duration_s:
+        t += length.draw(rng)
+        out.append((t, value()))
+    return out
+
+
+def _merged(p: list[tuple], nz: list[tuple], duration_s: float) -> list[CommandSegment]:
+    """One timeline from p's and nz's pieces (:func:`_held`): a segment per interval between
+    their ends, up to the first end at or after ``duration_s`` (s)."""
+    out: list[CommandSegment] = []
+    i = j = 0
+    while True:
+        end = min(p[i][0], nz[j][0])
+        out.append(CommandSegment(p_deg_s=p[i][1], nz_g=nz[j][1], end_time_s=end))
+        if end >= duration_s:
+            return out
+        i += p[i][0] == end
+        j += nz[j][0] == end
 
 
 @dataclass(frozen=True, slots=True)
@@ -849,7 +905,8 @@ _TOP = (
 )
 _INITIAL = ("mach", "altitude_ft", "heading_deg", "latitude_deg", "longitude_deg")
 _SEGMENT = ("p_deg_s", "nz_g", "end_when", "end_time_s", "p_jitter_deg_s", "nz_jitter_g")
-_RANDOM = ("segment_s", "p_deg_s", "nz_g", "p_zero_probability", "nz_one_probability")
+_RANDOM = ("segment_s", "p_segment_s", "nz_segment_s", "p_deg_s", "nz_g", "p_zero_probability",
+           "nz_one_probability")  # fmt: skip
 _FAILURE = (
     "kind", "onset_s", "surface", "value", "position_deg", "limit", "signal", "samples", "delay_s"
 )  # fmt: skip
@@ -1074,18 +1131,20 @@ def _commands(c: Checker, raw: Any) -> tuple[CommandSegment, ...]:
 def _random_commands(c: Checker, raw: Any, duration_s: float, dt_s: float) -> RandomCommands:
     w = "random_commands"
     t = c.table(raw, w, _RANDOM)
-    segment_s = c.number_or_range(c.require(t, w, "segment_s"), f"{w}.segment_s", 0.0, 3600.0)
-    if segment_s.low < dt_s:
-        raise c.error(f"{w}.segment_s", f"shortest segment {segment_s.low:g} s < dt_s {dt_s:g} s")
-    if duration_s / segment_s.low > MAX_RANDOM_SEGMENTS:
+    lengths = {k: _segment_length(c, t[k], f"{w}.{k}", dt_s)
+               for k in ("segment_s", "p_segment_s", "nz_segment_s") if k in t}  # fmt: skip
+    both = "p_segment_s" in lengths and "nz_segment_s" in lengths
+    if both and "segment_s" in lengths:
         raise c.error(
             f"{w}.segment_s",
-            f"shortest segment {segment_s.low:g} s would need up to "
-            f"{duration_s / segment_s.low:.3g} segments to cover duration_s {duration_s:g} s; "
-            f"at most {MAX_RANDOM_SEGMENTS}",
+            "not used when p_segment_s and nz_segment_s are both given (each command has "
+            "its own length); remove one of the three",
         )
-    return RandomCommands(
-        segment_s=segment_s,
+    if not both and "segment_s" not in lengths:
+        raise c.error(f"{w}.segment_s", "missing required field (unless p_segment_s and "
+                      "nz_segment_s are both given)")  # fmt: skip
+    rc = RandomCommands(
+        segment_s=lengths.get("segment_s"),
         p_deg_s=c.number_or_range(c.require(t, w, "p_deg_s"), f"{w}.p_deg_s", *_P_DEG_S),
         nz_g=c.number_or_range(c.require(t, w, "nz_g"), f"{w}.nz_g", *_NZ_G),
         p_zero_probability=c.number(
@@ -1094,7 +1153,26 @@ def _random_commands(c: Checker, raw: Any, duration_s: float, dt_s: float) -> Ra
         nz_one_probability=c.number(
             t.get("nz_one_probability", 0.0), f"{w}.nz_one_probability", 0.0, 1.0
         ),
+        p_segment_s=lengths.get("p_segment_s"),
+        nz_segment_s=lengths.get("nz_segment_s"),
     )
+    if rc.most_segments(duration_s) > MAX_RANDOM_SEGMENTS:
+        short = min(lengths, key=lambda k: lengths[k].low)
+        raise c.error(
+            f"{w}.{short}",
+            f"shortest segment {lengths[short].low:g} s would need up to "
+            f"{rc.most_segments(duration_s):.3g} segments to cover duration_s {duration_s:g} s; "
+            f"at most {MAX_RANDOM_SEGMENTS}",
+        )
+    return rc
+
+
+def _segment_length(c: Checker, raw: Any, where: str, dt_s: float) -> Range:
+    """A segment length (s): a number or ``[lo, hi]`` in 0 .. 3600, ``lo >= dt_s``."""
+    length = c.number_or_range(raw, where, 0.0, 3600.0)
+    if length.low < dt_s:
+        raise c.error(where, f"shortest segment {length.low:g} s < dt_s {dt_s:g} s")
+    return length
 
 
 def _failure(c: Checker, raw: Mapping[str, Any], where: str) -> Failure:

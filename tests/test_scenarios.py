@@ -9,6 +9,7 @@ import pytest
 
 import scenarios
 from scenarios import CommandSchedule, Condition, Limits, ScenarioError, parse_condition
+from scenarios.schema import Range
 
 SHIPPED_DIR = Path(scenarios.__file__).parent
 SHIPPED = sorted(p.stem for p in SHIPPED_DIR.glob("*.toml"))
@@ -546,6 +547,77 @@ def test_random_schedule_segment_count_is_bounded():
     data["random_commands"]["segment_s"] = [10.0, 20.0]  # 8,640 segments at most: fine
     sc = scenarios.from_dict(data, file="r.toml")
     assert len(sc.sample(rng()).segments) <= scenarios.schema.MAX_RANDOM_SEGMENTS
+
+
+def _random_dict(duration_s: float = 30.0, **fields):
+    data = _base_dict(duration_s=duration_s)
+    del data["commands"]
+    data["random_commands"] = {"p_deg_s": [-60.0, 60.0], "nz_g": [-1.0, 6.0], **fields}
+    return data
+
+
+def _runs(segments, name: str) -> list[float]:
+    """Lengths (s) of the runs of one command value over a drawn timeline (the last run
+    reaches the end and is left out)."""
+    ends = [s.end_time_s for s in segments[:-1]]
+    values = [getattr(s, name) for s in segments]
+    changes = [t for t, a, b in zip(ends, values, values[1:], strict=False) if a != b]
+    return list(np.diff([0.0, *changes]))
+
+
+def test_separate_p_and_nz_lengths_time_each_command_on_its_own_timeline():
+    sc = scenarios.from_dict(_random_dict(p_segment_s=[0.5, 1.5], nz_segment_s=[8.0, 12.0]))
+    rc = sc.random_commands
+    assert rc.segment_s is None and rc.lengths == (Range(0.5, 1.5), Range(8.0, 12.0))
+    for seed in range(10):
+        segs = sc.sample(rng(seed)).segments
+        ends = [s.end_time_s for s in segs]
+        assert ends[-1] is None and all(np.diff([0.0, *ends[:-1]]) > 0)
+        assert all(0.5 - 1e-9 <= x <= 1.5 + 1e-9 for x in _runs(segs, "p_deg_s"))
+        nz_runs = _runs(segs, "nz_g")
+        assert nz_runs and all(8.0 - 1e-9 <= x <= 12.0 + 1e-9 for x in nz_runs)
+    a, b = sc.sample(rng(3)).segments, sc.sample(rng(3)).segments
+    assert a == b  # all randomness from the rng
+    # one given: the other command keeps segment_s
+    one = scenarios.from_dict(_random_dict(segment_s=[1.0, 2.0], nz_segment_s=[8.0, 12.0]))
+    assert one.random_commands.lengths == (Range(1.0, 2.0), Range(8.0, 12.0))
+    segs = one.sample(rng(0)).segments
+    assert all(1.0 - 1e-9 <= x <= 2.0 + 1e-9 for x in _runs(segs, "p_deg_s"))
+
+
+@pytest.mark.parametrize(
+    ("fields", "where", "text"),
+    [
+        ({"segment_s": 1.0, "p_segment_s": 1.0, "nz_segment_s": 5.0}, "segment_s", "not used"),
+        ({"p_segment_s": 1.0}, "segment_s", "missing required field"),
+        ({"segment_s": 1.0, "p_segment_s": 0.001}, "p_segment_s", "< dt_s"),
+        ({"p_segment_s": [2.0, 1.0], "nz_segment_s": 5.0}, "p_segment_s", "low"),
+        ({"p_segment_s": "short", "nz_segment_s": 5.0}, "p_segment_s", "number or [low, high]"),
+        ({"segment_s": 1.0, "nz_segment_s": 0.003}, "nz_segment_s", "< dt_s"),
+    ],
+)
+def test_separate_lengths_are_validated_with_the_field_named(fields, where, text):
+    with pytest.raises(ScenarioError) as info:
+        scenarios.from_dict(_random_dict(duration_s=40.0, **fields), file="r.toml")
+    assert info.value.field == f"random_commands.{where}", str(info.value)
+    assert text in str(info.value) and "r.toml" in str(info.value)
+
+
+def test_segment_bound_counts_both_timelines():
+    data = _random_dict(duration_s=86400.0, segment_s=[10.0, 20.0])  # 8,640 segments at most
+    assert scenarios.from_dict(data).random_commands.most_segments(86400.0) == 8640.0
+    data["random_commands"]["nz_segment_s"] = [20.0, 30.0]  # and 4,320 more
+    with pytest.raises(ScenarioError) as info:
+        scenarios.from_dict(data, file="r.toml")
+    assert info.value.field == "random_commands.segment_s" and "1.3e+04 segments" in str(info.value)
+
+
+def test_misspelled_separate_length_is_suggested(tmp_path):
+    text = BASE.split("[[commands]]")[0] + (
+        "[random_commands]\np_segments_s = 1.0\nsegment_s = 1.0\np_deg_s = 0.0\nnz_g = 1.0\n"
+    )
+    msg = load_error(tmp_path, text)
+    assert "random_commands.p_segments_s" in msg and "did you mean 'p_segment_s'" in msg
 
 
 def test_start_at_the_altitude_floor_is_refused_at_load(tmp_path):
