@@ -247,17 +247,90 @@ def test_two_trial_sweep_on_local_ray(tmp_path):
 def test_twin_domain_randomization_uses_the_twins_failure_api():
     from agents.rl.twin_env import make_twin_venv
 
-    spec = TaskSpec(effectiveness_range=(0.5, 0.5), stuck_probability=1.0, noise_scale=1.0)
+    spec = TaskSpec(effectiveness_range=(0.5, 0.5), stuck_probability=1.0, noise_scale=1.0,
+                    loss_probability=1.0, loss_effectiveness_range=(0.4, 0.4))  # fmt: skip
     venv = make_twin_venv(3, "high-g-turn", task=spec, seed=0)
     obs = venv.reset()
-    np.testing.assert_allclose(venv.twin.effectiveness[:3], 0.5)  # stabilators and rudder
+    np.testing.assert_allclose(venv.twin.control_power[:3], 0.5)  # stabilators and rudder
+    np.testing.assert_allclose(venv.twin.effectiveness, 1.0)  # no failure before its onset
     assert np.all(np.isfinite(venv.stuck_onset_s))  # every aircraft has a stuck onset drawn
+    assert np.all(np.isfinite(venv.loss_onset_s))
     f = OBS_FIELDS.index
     # noise on the measured p; the error field sees it negated, commands untouched
     assert np.all(obs[:, f("p_deg_s")] != 0.0)
     err = obs[:, f("p_cmd_deg_s")] - obs[:, f("p_deg_s")]
     np.testing.assert_allclose(obs[:, f("p_err_deg_s")], err, atol=1e-5)
     venv.stuck_onset_s[:] = 0.0  # onset now: the next step sticks one surface per aircraft
+    venv.loss_onset_s[:] = 0.0  # and one surface per aircraft keeps 40 % of its effect
     venv.step(np.zeros((3, 3), dtype=np.float32))
     assert venv.twin.stuck[:3].sum(axis=0).tolist() == [1, 1, 1]
+    assert (venv.twin.effectiveness[:3] == 0.4).sum(axis=0).tolist() == [1, 1, 1]
+    venv.close()
+
+
+MODEL_DR = TaskSpec(aero_scale_range=(0.85, 1.15), effectiveness_range=(0.7, 1.3),
+                    inertia_scale_range=(0.9, 1.1), cg_shift_in_range=(-6.0, 6.0),
+                    actuator_bandwidth_range=(0.5, 1.0))  # fmt: skip
+
+
+def _flown(spec, seed, n=3, steps=25):
+    """Model draws and alpha (deg) of ``n`` aircraft flying high-g-turn's same episode with
+    one constant action (a pull and a roll) on the twin."""
+    from agents.rl.twin_env import make_twin_venv
+
+    venv = make_twin_venv(n, "high-g-turn", task=spec, seed=seed)
+    venv.reset()
+    draws = venv.model_draws()
+    alpha = []
+    for _ in range(steps):
+        venv.step(np.tile(np.float32([-0.3, 0.2, 0.0]), (n, 1)))
+        alpha.append(venv.twin.report["alpha_deg"].copy())
+    venv.close()
+    return draws, np.array(alpha)
+
+
+def test_twin_model_draws_reach_the_aircraft_and_repeat_with_the_seed():
+    draws, alpha = _flown(MODEL_DR, seed=1)
+    again, alpha_again = _flown(MODEL_DR, seed=1)
+    other, _ = _flown(MODEL_DR, seed=2)
+    for k, v in draws.items():
+        np.testing.assert_array_equal(v, again[k])
+        assert not np.array_equal(v, other[k]), k
+    np.testing.assert_array_equal(alpha, alpha_again)
+    lo, hi = MODEL_DR.cg_shift_in_range
+    assert np.all((lo <= draws["cg_shift_in"]) & (draws["cg_shift_in"] <= hi))
+    assert np.all(draws["control_power"][3] == 1.0)  # the aileron, not an action surface
+    # the same episode on every aircraft: the drawn models fly apart, the nominal ones not
+    assert np.ptp(alpha[-1]) > 0.05
+    _, nominal = _flown(TaskSpec(), seed=1)
+    assert np.ptp(nominal, axis=1).max() == 0.0
+
+
+def test_twin_autoreset_draws_a_new_model_and_trims_it(tmp_path):
+    from agents.rl.twin_env import make_twin_venv
+
+    short = tmp_path / "short.toml"
+    short.write_text('description = "four decisions"\nduration_s = 0.09\ndt_s = 0.0058\n'
+                     'throttle = 1.0\n[initial]\nmach = 0.7\naltitude_ft = 10000.0\n'
+                     '[[commands]]\np_deg_s = 0.0\nnz_g = 1.0\n')  # fmt: skip
+    venv = make_twin_venv(4, str(short), task=MODEL_DR, seed=0)
+    venv.reset()
+    first = venv.model_draws()
+    for _ in range(10):
+        _, _, dones, _ = venv.step(np.zeros((4, 3), dtype=np.float32))
+        if dones.any():
+            break
+    assert dones.all()
+    x = venv.twin.report
+    assert np.all(x["time_s"] == 0.0)
+    assert not np.array_equal(venv.model_draws()["cg_shift_in"], first["cg_shift_in"])
+    # trimmed as drawn: the trim of a fresh twin given the new models
+    from nnfc_gym.twin import F18Twin
+
+    ref = F18Twin(4)
+    ref.set_uncertainty(slice(None), **venv.model_draws())
+    t = ref.trim(slice(None), mach=0.7, altitude_ft=10_000.0, throttle=1.0)
+    assert t["ok"].all()
+    np.testing.assert_allclose(x["alpha_deg"], t["alpha_deg"], atol=1e-6)
+    np.testing.assert_allclose(x["left_stab_deg"], t["stabilator_deg"], atol=1e-6)
     venv.close()

@@ -7,14 +7,18 @@ observation additions and extra costs (:class:`agents.rl.wrappers.TaskState`, th
 the episode records of SB3's ``Monitor`` (``info["episode"]``, unscaled) and the reward
 scale; plus the
 task's domain randomization (:class:`TwinTask`), which only the twin can do per aircraft:
-surface effectiveness draws and stuck surfaces through the twin's public failure API
-(``F18Twin.set_effectiveness`` / ``set_stuck``), and sensor noise on the observation.
-Needs the ``rl`` extra.
+model draws (aero axis scales, control power, inertia scale, CG shift, actuator bandwidth)
+through ``F18Twin.set_uncertainty``, set before each aircraft's trim; a partial loss and a
+stuck surface at drawn onsets through the twin's public failure API
+(``F18Twin.set_effectiveness`` / ``set_stuck``); and sensor noise on the observation. All
+draws come from one generator seeded with the run's seed, in a fixed order: a seed repeats
+them. Needs the ``rl`` extra.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import InitVar, dataclass, field
 from typing import Any
 
 import numpy as np
@@ -36,8 +40,8 @@ from nnfc_gym.twin.sb3 import SB3TwinVecEnv
 __all__ = ["STUCK_SURFACES", "TwinTask", "make_twin_venv"]
 
 STUCK_SURFACES: tuple[str, ...] = ("left_stabilator", "right_stabilator", "rudder")
-"""Surfaces a domain-randomized episode may have stuck (as the shipped failure scenarios)."""
-_RANDOMIZED = ("left_stabilator", "right_stabilator", "rudder")
+"""Surfaces a domain-randomized episode may have stuck or partly lost (as the shipped failure
+scenarios)."""
 _NOISE_IDX = np.array([OBS_FIELDS.index(k) for k in NOISE_SD])
 _NOISE_SD = np.array(list(NOISE_SD.values()))
 # measured signal -> its error field (command - measured), which sees the noise negated
@@ -46,6 +50,30 @@ _ERR_OF = {
     OBS_FIELDS.index("nz_g"): OBS_FIELDS.index("nz_err_g"),
     OBS_FIELDS.index("beta_deg"): OBS_FIELDS.index("beta_err_deg"),
 }
+
+
+MODEL_DRAWS = 3
+"""Draws of an autoreset aircraft's model before it keeps its previous one (no trim)."""
+_MODEL_KNOBS = ("aero_scale", "control_power", "inertia_scale", "cg_shift_in",
+                "actuator_bandwidth")  # fmt: skip
+
+
+@dataclass
+class _Drawn:
+    """One drawn failure per aircraft: ``kind`` (``effectiveness`` or ``stuck``), its onset
+    (s of the episode, inf: none pending), surface (index in :data:`STUCK_SURFACES`) and
+    effectiveness value."""
+
+    kind: str
+    n: InitVar[int]
+    onset_s: np.ndarray = field(init=False)
+    surface: np.ndarray = field(init=False)
+    value: np.ndarray = field(init=False)
+
+    def __post_init__(self, n: int) -> None:
+        self.onset_s = np.full(n, np.inf)
+        self.surface = np.zeros(n, dtype=np.int64)
+        self.value = np.ones(n)
 
 
 class TwinTask(VecEnv):
@@ -84,36 +112,93 @@ class TwinTask(VecEnv):
         self._base = np.zeros((self.num_envs, len(OBS_FIELDS)), dtype=np.float32)
         self._actions = np.zeros((self.num_envs, 3))
         self._t = np.zeros(self.num_envs)
-        self.stuck_onset_s = np.full(self.num_envs, np.inf)
-        """Per aircraft the episode time (s) its drawn surface sticks (inf: none pending)."""
-        self._stuck_surface = np.zeros(self.num_envs, dtype=np.int64)
+        self._failures = (_Drawn("effectiveness", self.num_envs), _Drawn("stuck", self.num_envs))
 
     # ------------------------------------------------------------------ randomization
-    def _randomize(self, idx: np.ndarray) -> None:
-        """New episodes on aircraft ``idx``: effectiveness draws and a stuck-surface onset."""
+    def draw_model(self, idx: np.ndarray) -> None:
+        """Draw the model of aircraft ``idx`` (:class:`TaskSpec`'s ranges, uniform) and set
+        it (``F18Twin.set_uncertainty``); acts from the aircraft's next trim or step."""
+        s, n, r = self.task, len(idx), self.rng
+        if n == 0 or not s.randomizes_model:
+            return
+        power, bandwidth = np.ones((4, n)), np.ones((4, n))  # the aileron stays nominal
+        aero = r.uniform(*s.aero_scale_range, (6, n))
+        power[:3] = r.uniform(*s.effectiveness_range, (3, n))
+        inertia = r.uniform(*s.inertia_scale_range, n)
+        cg = r.uniform(*s.cg_shift_in_range, n)
+        bandwidth[:3] = r.uniform(*s.actuator_bandwidth_range, (3, n))
+        self.twin.set_uncertainty(idx, aero_scale=aero, control_power=power,
+                                  inertia_scale=inertia, cg_shift_in=cg,
+                                  actuator_bandwidth=bandwidth)  # fmt: skip
+
+    def model_draws(self, idx=slice(None)) -> dict[str, np.ndarray]:
+        """The model knobs aircraft ``idx`` fly (copies, ``F18Twin.set_uncertainty``'s
+        names and shapes)."""
+        return {k: getattr(self.twin, k)[..., idx].copy() for k in _MODEL_KNOBS}
+
+    def _retrim(self, idx: np.ndarray) -> None:
+        """New models on the autoreset aircraft ``idx``, which the vector env has already
+        trimmed with their previous model: draw, trim again on the episode's initial
+        condition; rows with no trim draw again (:data:`MODEL_DRAWS` in all), then keep the
+        previous model, which trimmed there. (A vector-env hook called before its trim
+        would make this second trim unnecessary.)"""
+        before = self.model_draws(idx)
+        eps = [self.venv.venv.episode(int(i)) for i in idx]
+        todo = np.arange(len(idx))
+        for k in range(MODEL_DRAWS + 1):
+            rows = idx[todo]
+            if k < MODEL_DRAWS:
+                self.draw_model(rows)
+            else:
+                self.twin.set_uncertainty(rows, **{n: v[..., todo] for n, v in before.items()})
+            t = self.twin.trim(rows, mach=[eps[j].mach for j in todo],
+                               altitude_ft=[eps[j].altitude_ft for j in todo],
+                               heading_deg=[eps[j].heading_deg for j in todo],
+                               throttle=[eps[j].throttle for j in todo])  # fmt: skip
+            todo = todo[~t["ok"]]
+            if not len(todo):
+                return
+
+    def _draw_failures(self, idx: np.ndarray) -> None:
+        """New episodes on aircraft ``idx``: a partial-loss and a stuck-surface onset."""
         s, n = self.task, len(idx)
         self._t[idx] = 0.0
-        self.stuck_onset_s[idx] = np.inf
-        if n == 0 or not s.randomizes:
+        for f in self._failures:
+            f.onset_s[idx] = np.inf
+        if n == 0:
             return
-        lo, hi = s.effectiveness_range
-        if hi > lo or lo != 1.0:
-            for k, surface in enumerate(_RANDOMIZED):
-                now = self.twin.effectiveness[k, idx]  # the scenario's failures, if any
-                draw = self.rng.uniform(lo, hi, n)
-                self.twin.set_effectiveness(idx, surface, np.clip(now * draw, 0.0, 2.0))
-        if s.stuck_probability > 0:
-            hit = self.rng.random(n) < s.stuck_probability
-            self.stuck_onset_s[idx[hit]] = self.rng.uniform(0.0, self.duration_s, int(hit.sum()))
-            self._stuck_surface[idx] = self.rng.integers(0, len(STUCK_SURFACES), n)
+        for f, prob in zip(self._failures, (s.loss_probability, s.stuck_probability),
+                           strict=True):  # fmt: skip
+            if prob <= 0:
+                continue
+            hit = self.rng.random(n) < prob
+            f.onset_s[idx[hit]] = self.rng.uniform(0.0, self.duration_s, int(hit.sum()))
+            f.surface[idx] = self.rng.integers(0, len(STUCK_SURFACES), n)
+            f.value[idx] = self.rng.uniform(*s.loss_effectiveness_range, n)
 
-    def _apply_stuck(self) -> None:
-        due = np.flatnonzero(self._t >= self.stuck_onset_s)
-        for k, surface in enumerate(STUCK_SURFACES):
-            rows = due[self._stuck_surface[due] == k]
-            if len(rows):
-                self.twin.set_stuck(rows, surface)
-        self.stuck_onset_s[due] = np.inf
+    def _apply_failures(self) -> None:
+        for f in self._failures:
+            due = np.flatnonzero(self._t >= f.onset_s)
+            for k, surface in enumerate(STUCK_SURFACES):
+                rows = due[f.surface[due] == k]
+                if not len(rows):
+                    continue
+                if f.kind == "stuck":
+                    self.twin.set_stuck(rows, surface)
+                else:
+                    self.twin.set_effectiveness(rows, surface, f.value[rows])
+            f.onset_s[due] = np.inf
+
+    @property
+    def stuck_onset_s(self) -> np.ndarray:
+        """Per aircraft the episode time (s) its drawn surface sticks (inf: none pending)."""
+        return self._failures[1].onset_s
+
+    @property
+    def loss_onset_s(self) -> np.ndarray:
+        """Per aircraft the episode time (s) its drawn surface loses effectiveness (inf:
+        none pending)."""
+        return self._failures[0].onset_s
 
     def _noisy(self, obs: np.ndarray) -> np.ndarray:
         if self.task.noise_scale <= 0:
@@ -130,9 +215,10 @@ class TwinTask(VecEnv):
 
     # ------------------------------------------------------------------------- VecEnv
     def reset(self) -> np.ndarray:
+        self.draw_model(self._all)  # before the vector env's trims
         obs = self.venv.reset()
         self._return[:], self._length[:] = 0.0, 0
-        self._randomize(self._all)
+        self._draw_failures(self._all)
         self._base = self._noisy(obs)
         self.state.reset_rows(self._all, self._base)
         return self.state.features_rows(self._all, self._base)
@@ -157,10 +243,12 @@ class TwinTask(VecEnv):
             fresh = self._noisy(obs[ended])
             seen[ended] = fresh
             self.state.reset_rows(ended, fresh)
-            self._randomize(ended)
+            if self.task.randomizes_model:
+                self._retrim(ended)
+            self._draw_failures(ended)
         self._t += self.control_dt_s
         self._t[ended] = 0.0
-        self._apply_stuck()
+        self._apply_failures()
         self._base = seen
         out = self.state.features_rows(self._all, seen)
         reward = reward - cost

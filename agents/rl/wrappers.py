@@ -20,7 +20,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import gymnasium
@@ -33,6 +33,7 @@ from nnfc_gym.metrics import RewardConfig
 __all__ = [
     "DEFAULT_TERMINATION_PENALTY",
     "INCREMENT_DEG",
+    "NOMINAL_MODEL",
     "TASK_NMAE_RANGES",
     "TASK_PRESETS",
     "ActionHold",
@@ -163,6 +164,19 @@ _CMD = slice(OBS_FIELDS.index("p_cmd_deg_s"), OBS_FIELDS.index("beta_cmd_deg") +
 _MEASURED = [OBS_FIELDS.index(k) for k in ("p_deg_s", "nz_g", "beta_deg")]
 
 
+NOMINAL_MODEL: dict[str, tuple[float, float]] = {
+    "aero_scale_range": (1.0, 1.0), "effectiveness_range": (1.0, 1.0),
+    "inertia_scale_range": (1.0, 1.0), "cg_shift_in_range": (0.0, 0.0),
+    "actuator_bandwidth_range": (1.0, 1.0),
+}  # fmt: skip
+"""The :class:`TaskSpec` model-uncertainty ranges that draw nothing (the nominal aircraft)."""
+_RANGE_BOUNDS: dict[str, tuple[float, float]] = {
+    "aero_scale_range": (0.1, 10.0), "effectiveness_range": (0.0, 2.0),
+    "inertia_scale_range": (0.1, 10.0), "cg_shift_in_range": (-50.0, 50.0),
+    "actuator_bandwidth_range": (0.05, 10.0), "loss_effectiveness_range": (0.0, 2.0),
+}  # fmt: skip
+
+
 @dataclass(frozen=True)
 class TaskSpec:
     """The training task's options beyond ``F18-v0`` (all off by default: today's task).
@@ -177,11 +191,18 @@ class TaskSpec:
     decision, ``R`` = :data:`TASK_NMAE_RANGES`); ``w_smooth``: cost per decision of
     ``w_smooth * |a - a_prev|^2`` (agent action units). Terminations: the env's, with the
     training termination penalty.
-    Domain randomization (twin only, ``agents.rl.twin_env``): per episode each surface's
-    effectiveness times a uniform draw in ``effectiveness_range``; with probability
-    ``stuck_probability`` one surface (stabilators or rudder) sticks where it is at a uniform
-    time of the episode; ``noise_scale`` times :data:`NOISE_SD` Gaussian sensor noise on the
-    observed rates, angles and nz.
+    Domain randomization (twin only, ``agents.rl.twin_env``; all nominal by default), drawn
+    per aircraft at each (auto)reset, each ``*_range`` a uniform ``(lo, hi)``: the model
+    (``F18Twin.set_uncertainty``, set before the aircraft's trim) with ``aero_scale_range``
+    (each of the six aerodynamic axes its own draw), ``effectiveness_range`` (the control
+    power of each stabilator and the rudder, its own draw), ``inertia_scale_range`` (the
+    whole inertia tensor), ``cg_shift_in_range`` (in, + aft) and
+    ``actuator_bandwidth_range`` (each of the three actuators its own draw); failures with
+    a uniform onset over the episode: with probability ``loss_probability`` one surface's
+    effectiveness drops to a draw in ``loss_effectiveness_range`` (``set_effectiveness``),
+    with probability ``stuck_probability`` one surface sticks where it is (``set_stuck``);
+    ``noise_scale`` times :data:`NOISE_SD` Gaussian sensor noise on the observed rates,
+    angles and nz.
     """
 
     integrals: bool = False
@@ -195,15 +216,24 @@ class TaskSpec:
     stuck_probability: float = 0.0
     noise_scale: float = 0.0
     nmae_ranges: tuple[float, float, float] = field(default=TASK_NMAE_RANGES)
+    aero_scale_range: tuple[float, float] = (1.0, 1.0)
+    inertia_scale_range: tuple[float, float] = (1.0, 1.0)
+    cg_shift_in_range: tuple[float, float] = (0.0, 0.0)
+    actuator_bandwidth_range: tuple[float, float] = (1.0, 1.0)
+    loss_probability: float = 0.0
+    loss_effectiveness_range: tuple[float, float] = (0.3, 0.9)
 
     def __post_init__(self) -> None:
         if self.reward not in ("quadratic", "nmae"):
             raise ValueError(f"TaskSpec.reward must be 'quadratic' or 'nmae', got {self.reward!r}")
-        lo, hi = self.effectiveness_range
-        if not 0.0 <= lo <= hi <= 2.0:
-            raise ValueError(f"effectiveness_range must be 0 <= lo <= hi <= 2, got {(lo, hi)}")
-        if not 0.0 <= self.stuck_probability <= 1.0:
-            raise ValueError(f"stuck_probability must be in [0, 1], got {self.stuck_probability}")
+        for name, (lo_ok, hi_ok) in _RANGE_BOUNDS.items():
+            lo, hi = getattr(self, name)
+            if not lo_ok <= lo <= hi <= hi_ok:
+                raise ValueError(f"{name} must be {lo_ok:g} <= lo <= hi <= {hi_ok:g}, "
+                                 f"got {(lo, hi)}")  # fmt: skip
+        for name in ("stuck_probability", "loss_probability"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name} must be in [0, 1], got {getattr(self, name)}")
         if self.integral_tau_s <= 0 or min(self.filter_tau_s) <= 0:
             raise ValueError("integral_tau_s and filter_tau_s must be > 0 (s)")
 
@@ -213,7 +243,7 @@ class TaskSpec:
         if not d:
             return cls()
         d = dict(d)
-        for k in ("filter_tau_s", "effectiveness_range", "nmae_ranges"):
+        for k in ("filter_tau_s", "nmae_ranges", *_RANGE_BOUNDS):
             if k in d:
                 d[k] = tuple(d[k])
         return cls(**d)
@@ -227,15 +257,26 @@ class TaskSpec:
         if self.prev_action:
             out += ["prev_action_sym", "prev_action_diff", "prev_action_rudder"]
         if self.filtered_commands:
-            out += ["p_cmd_filtered_deg_s", "nz_cmd_filtered_g", "beta_cmd_filtered_deg",
-                    "p_err_filtered_deg_s", "nz_err_filtered_g", "beta_err_filtered_deg"]
+            out += [
+                "p_cmd_filtered_deg_s",
+                "nz_cmd_filtered_g",
+                "beta_cmd_filtered_deg",
+                "p_err_filtered_deg_s",
+                "nz_err_filtered_g",
+                "beta_err_filtered_deg",
+            ]
         return tuple(out)
 
     @property
     def randomizes(self) -> bool:
         """Whether the spec asks for domain randomization."""
-        return self.effectiveness_range != (1.0, 1.0) or self.stuck_probability > 0 or (
-            self.noise_scale > 0)  # fmt: skip
+        return self.randomizes_model or self.stuck_probability > 0 or (
+            self.loss_probability > 0 or self.noise_scale > 0)  # fmt: skip
+
+    @property
+    def randomizes_model(self) -> bool:
+        """Whether the spec draws model uncertainty (``F18Twin.set_uncertainty`` knobs)."""
+        return any(getattr(self, k) != v for k, v in NOMINAL_MODEL.items())
 
     def env_reward(self, reward: RewardConfig) -> RewardConfig:
         """The env's ``RewardConfig`` under this spec (``nmae``: tracking weights 0)."""
@@ -244,8 +285,16 @@ class TaskSpec:
         return RewardConfig(**{**asdict(reward), "w_p": 0.0, "w_nz": 0.0, "w_beta": 0.0})
 
 
-NOISE_SD: dict[str, float] = {"p_deg_s": 0.3, "q_deg_s": 0.3, "r_deg_s": 0.3, "alpha_deg": 0.2,
-                              "beta_deg": 0.2, "phi_deg": 0.2, "theta_deg": 0.2, "nz_g": 0.03}
+NOISE_SD: dict[str, float] = {
+    "p_deg_s": 0.3,
+    "q_deg_s": 0.3,
+    "r_deg_s": 0.3,
+    "alpha_deg": 0.2,
+    "beta_deg": 0.2,
+    "phi_deg": 0.2,
+    "theta_deg": 0.2,
+    "nz_g": 0.03,
+}
 """Sensor noise SDs (units in the names) that :attr:`TaskSpec.noise_scale` multiplies: the
 order of an air-data and rate-gyro package's noise (deg/s, deg, g)."""
 
@@ -253,13 +302,28 @@ order of an air-data and rate-gyro package's noise (deg/s, deg, g)."""
 TASK_PRESETS: dict[str, TaskSpec] = {
     "default": TaskSpec(),
     "posed": TaskSpec(
-        integrals=True, prev_action=True, filtered_commands=True, reward="nmae", w_smooth=1.0,
-        effectiveness_range=(0.7, 1.3), stuck_probability=0.1, noise_scale=1.0,
+        integrals=True,
+        prev_action=True,
+        filtered_commands=True,
+        reward="nmae",
+        w_smooth=1.0,
+        effectiveness_range=(0.7, 1.3),
+        stuck_probability=0.1,
+        noise_scale=1.0,
     ),
 }
+TASK_PRESETS["randomized"] = replace(
+    TASK_PRESETS["posed"], aero_scale_range=(0.85, 1.15), inertia_scale_range=(0.9, 1.1),
+    cg_shift_in_range=(-6.0, 6.0), actuator_bandwidth_range=(0.5, 1.0), loss_probability=0.1,
+)  # fmt: skip
 """Named tasks (``nnfc-train --task``): ``default`` is ``F18-v0``'s as trained so far;
 ``posed`` turns every option on (docs/baselines.md, "How the RL task is posed", gives each
-choice and the ablation commands, ``--task posed --task-set KEY=VALUE`` turning one off)."""
+choice and the ablation commands, ``--task posed --task-set KEY=VALUE`` turning one off);
+``randomized`` is ``posed`` with the model drawn too, over the uncertainty campaign's ranges
+(``scenarios/families/uncertainty-campaign.toml``: aero x0.85-1.15, control power x0.7-1.3,
+CG +/-6 in, actuators 0.5-1x as fast) plus inertia x0.9-1.1 and a 10 % chance of a partial
+loss of one surface. ``posed`` keeps its model nominal: its results in docs/baselines.md
+were measured so, and no run has yet shown that the model draws help the transfer."""
 
 
 class TaskState:
