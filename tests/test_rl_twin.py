@@ -90,6 +90,11 @@ def test_task_presets_and_cli_overrides():
     spec = task_from_args("posed", ["integrals=false", "effectiveness_range=[0.9, 1.1]"])
     assert not spec.integrals and spec.prev_action and spec.effectiveness_range == (0.9, 1.1)
     assert task_from_args("default") == TaskSpec()
+    dr = task_from_args("randomized", ["aero_scale_range=[0.9, 1.1]"])
+    assert dr.randomizes_model and dr.aero_scale_range == (0.9, 1.1) and dr.integrals
+    assert POSED.randomizes_model and POSED.aero_scale_range == (1.0, 1.0)  # control power only
+    with pytest.raises(ValueError, match="cg_shift_in_range"):
+        TaskSpec(cg_shift_in_range=(3.0, -3.0))
     with pytest.raises(SystemExit, match="task-set"):
         task_from_args("default", ["no_such_field=1"])
     with pytest.raises(ValueError, match="reward"):
@@ -141,7 +146,7 @@ def test_ppo_on_the_twin_records_and_flies_on_jsbsim(tmp_path):
         plant="twin",
         scenario="rl-train",
         n_envs=4,
-        task=POSED,
+        task=TASK_PRESETS["randomized"],  # posed, with the model drawn per aircraft
         eval_freq=32,
         eval_episodes=1,
         eval_scenario="",
@@ -155,6 +160,7 @@ def test_ppo_on_the_twin_records_and_flies_on_jsbsim(tmp_path):
     assert on_disk["plant"] == "twin" and on_disk["vec_env"] == "TwinTask"
     assert on_disk["scenario"] == "rl-train" and on_disk["twin_gap"] is None  # no eval
     assert on_disk["task"]["integrals"] and rec["timesteps"] == 64
+    assert on_disk["task"]["cg_shift_in_range"] == [-6.0, 6.0]  # the draws' ranges, recorded
     assert on_disk["normalization"]["fields"][-12:] == list(POSED.extra_fields)
     held = on_disk["evaluations"]["eval_heldout"]
     assert held and held[0]["episodes"] == 1  # evaluated on JSBSim during training
