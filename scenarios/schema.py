@@ -693,6 +693,12 @@ class Scenario:
             or any(s.p_jitter_deg_s > 0 or s.nz_jitter_g > 0 for s in self.commands)
         )
 
+    @property
+    def depends_on_seed(self) -> bool:
+        """True if a flight of it depends on the reset seed: `is_random` (the episode draw)
+        or sensor noise (drawn by the env from the same seeded generator)."""
+        return self.is_random or self.sensor_noise is not None
+
     def sample(self, rng: np.random.Generator) -> Episode:
         """Draw one `Episode`, using only ``rng`` (same generator state -> equal Episode).
 

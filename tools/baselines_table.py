@@ -1,6 +1,11 @@
 """The comparison table of README.md and docs/baselines.md, from an ``nnfc-bench run`` results.json.
 
-    python tools/baselines_table.py docs/baselines/results.json [docs/baselines-seeds/results.json]
+    python tools/baselines_table.py docs/baselines/results.json
+
+The results come from ONE ``nnfc-bench run`` over every agent and scenario with ``--seeds N
+--deterministic-once`` (docs/baselines.md gives the command): the scenarios no seed changes
+are flown once (seed 0), the stochastic ones (randomized ``rl-train``, sensor noise,
+turbulence) at each seed. Several files may still be given; their runs are taken together.
 
 Columns: runs that flew to the end (``stable``) out of all; the paper's high-g turn (roll-phase
 RMS roll-rate error in deg/s, the same from 0.8 s after the roll command's step, i.e. without
@@ -160,8 +165,8 @@ def table(doc: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Print the table of one or more results.json files (their runs taken together, e.g. the
-    deterministic scenarios at seed 0 and the stochastic ones over several seeds)."""
+    """Print the table of a results.json (default ``docs/baselines/results.json``), or of
+    several taken together."""
     args = sys.argv[1:] if argv is None else argv
     paths = [Path(a) for a in args] or [Path("docs/baselines/results.json")]
     docs = [json.loads(p.read_text()) for p in paths]

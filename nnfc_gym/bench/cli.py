@@ -2,6 +2,8 @@
 
     nnfc-bench run --agents nn1,nn1+nn2,ndi --scenarios high-g-turn,high-g-turn-grid --out DIR
     nnfc-bench run --agents nn1,ppo:runs/ppo --scenario-file my.toml --out DIR --seeds 5
+    nnfc-bench run --agents ndi,ppo --scenarios high-g-turn,turbulence --seeds 5 \
+        --deterministic-once --out DIR   # high-g-turn once, turbulence at seeds 0-4
     nnfc-bench list
     nnfc-bench paper --out DIR [--quick] [--report docs/paper-reproduction.md]
 
@@ -191,6 +193,13 @@ def _parser() -> argparse.ArgumentParser:
         help="what flies the runs: jsbsim (the reference) or twin (the batched numpy twin "
         "of nnfc_gym.twin, one aircraft per run) (default: %(default)s)",
     )
+    r.add_argument(
+        "--deterministic-once",
+        action="store_true",
+        help="with --seeds: fly a scenario no seed changes (fixed start and commands, no "
+        "turbulence, no sensor noise: scenarios.Scenario.depends_on_seed) only at the first "
+        "seed, so one command covers deterministic and stochastic scenarios",
+    )
     _common(r)
     sub.add_parser("list", help="list agents and scenarios")
     pp = sub.add_parser("paper", help="reproduce the paper's Sec. IV (Figs. 8-12)")
@@ -317,11 +326,12 @@ def _plan(args: argparse.Namespace, command: str) -> Plan:
             table += [(sc, _check_agents(names)) for sc in _load_scenarios([sid], [])]
         report = args.report
     plant = getattr(args, "plant", "jsbsim")
+    once = getattr(args, "deterministic_once", False)
     specs = [
         RunSpec(a.label, sc, seed, factory=a.factory, options=a.options, plant=plant)
         for sc, choices in table
         for a in choices
-        for seed in seeds
+        for seed in (seeds if sc.depends_on_seed or not once else seeds[:1])
     ]
     check_writable(args.out, "--out")
     check_replaceable(args.out)
