@@ -687,3 +687,12 @@ def test_hard_over_and_sensor_failures_are_parsed(tmp_path, kind, fields, parsed
 def test_hard_over_and_sensor_failure_errors_name_the_field(tmp_path, table, field, words):
     msg = load_error(tmp_path, BASE + "\n[[failures]]\n" + table)
     assert f"field 'failures[0].{field}'" in msg and words in msg
+
+
+def test_depends_on_seed_marks_the_stochastic_shipped_scenarios():
+    seeded = {sid for sid, _ in scenarios.available()
+              if not scenarios.load(sid).is_grid and scenarios.load(sid).depends_on_seed}  # fmt: skip
+    assert {"rl-train", "sensor-noise", "turbulence"} <= seeded
+    for sid in ("high-g-turn", "left-stab-loss-30", "stuck-rudder", "pitch-doublet"):
+        assert sid not in seeded
+    assert all(not m.depends_on_seed for m in scenarios.expand("high-g-turn-grid"))
