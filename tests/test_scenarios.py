@@ -25,6 +25,7 @@ EXPECTED = {
     "turbulence",
     "sensor-noise",
     "rl-train",
+    "rl-train-turns",
 }
 GRID_IDS = [
     "high-g-turn-grid/m0.5-h10000",
@@ -193,6 +194,16 @@ def test_rl_train_draws_differ_by_seed_and_stay_in_range():
         assert ends[-2] < ep.duration_s if len(ends) > 1 else True
         for s in ep.segments:
             assert -60 <= s.p_deg_s <= 60 and -1 <= s.nz_g <= 6
+
+
+def test_rl_train_turns_holds_nz_under_short_rolls():
+    sc = scenarios.load("rl-train-turns")
+    assert sc.random_commands.lengths == (Range(0.5, 2.5), Range(4.0, 12.0))
+    for seed in range(10):
+        segs = sc.sample(rng(seed)).segments
+        assert all(4.0 - 1e-9 <= x <= 12.0 + 1e-9 for x in _runs(segs, "nz_g", but=1.0))
+        assert all(0.5 - 1e-9 <= x <= 2.5 + 1e-9 for x in _runs(segs, "p_deg_s", but=0.0))
+        assert all(-40 <= s.p_deg_s <= 40 and 0 <= s.nz_g <= 5 for s in segs)
 
 
 def test_rl_train_zero_probabilities_are_used():
@@ -556,13 +567,15 @@ def _random_dict(duration_s: float = 30.0, **fields):
     return data
 
 
-def _runs(segments, name: str) -> list[float]:
+def _runs(segments, name: str, but: float | None = None) -> list[float]:
     """Lengths (s) of the runs of one command value over a drawn timeline (the last run
-    reaches the end and is left out)."""
+    reaches the end and is left out; so are runs of the value ``but``, where two drawn
+    segments of it in a row make one run)."""
     ends = [s.end_time_s for s in segments[:-1]]
     values = [getattr(s, name) for s in segments]
-    changes = [t for t, a, b in zip(ends, values, values[1:], strict=False) if a != b]
-    return list(np.diff([0.0, *changes]))
+    changes = [(t, a) for t, a, b in zip(ends, values, values[1:], strict=False) if a != b]
+    starts = [0.0, *(t for t, _ in changes)]
+    return [t - t0 for t0, (t, a) in zip(starts, changes, strict=False) if a != but]
 
 
 def test_separate_p_and_nz_lengths_time_each_command_on_its_own_timeline():
@@ -690,8 +703,8 @@ def test_hard_over_and_sensor_failure_errors_name_the_field(tmp_path, table, fie
 
 
 def test_depends_on_seed_marks_the_stochastic_shipped_scenarios():
-    seeded = {sid for sid, _ in scenarios.available()
-              if not scenarios.load(sid).is_grid and scenarios.load(sid).depends_on_seed}  # fmt: skip
+    loaded = [scenarios.load(sid) for sid, _ in scenarios.available()]
+    seeded = {sc.id for sc in loaded if not sc.is_grid and sc.depends_on_seed}
     assert {"rl-train", "sensor-noise", "turbulence"} <= seeded
     for sid in ("high-g-turn", "left-stab-loss-30", "stuck-rudder", "pitch-doublet"):
         assert sid not in seeded
