@@ -382,6 +382,17 @@ class F18Env(gymnasium.Env):
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 30}
 
+    # The env's private state lives in slots: the instance dict keeps only the public
+    # attributes (few enough for CPython's compact per-class layout), so the step's attribute
+    # reads and method calls take the interpreter's fast paths.
+    __slots__ = (
+        "_acmi_pending", "_any_failure", "_cap", "_chart", "_cmd", "_corrupt_from", "_done",
+        "_env_box", "_episode_count", "_failures", "_h", "_hard_overs", "_hbytes", "_inv_dt",
+        "_last_obs", "_last_xl", "_limits", "_n", "_next_onset", "_noise_sd", "_obs_bytes",
+        "_obs_next", "_obs_rows", "_req", "_reward_config", "_sched", "_segment_end",
+        "_sensor_failures", "_started", "_steps",
+    )  # fmt: skip
+
     def __init__(
         self,
         scenario: str | os.PathLike[str] | scenarios.Scenario = "high-g-turn",
