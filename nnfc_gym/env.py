@@ -146,11 +146,15 @@ _LS, _RS, _RUD = _I["left_stab_deg"], _I["right_stab_deg"], _I["rudder_deg"]
 # History rows and observations are written straight into the bytes of (C-contiguous) numpy
 # arrays: struct's pack_into takes Python floats much faster than numpy's conversion of a
 # sequence, with the same values (float64 copied; float32 rounded to nearest, as numpy casts).
+# A row is the state's bytes (``pack`` takes the state tuple itself as its arguments) and then
+# the commands, surface commands and reward.
 _NH = len(HISTORY_FIELDS)
 _ROW_BYTES = 8 * _NH
-_pack_row = struct.Struct(f"{_NH}d").pack_into
+_STATE_BYTES = 8 * len(STATE_FIELDS)
+_pack_state = struct.Struct(f"{len(STATE_FIELDS)}d").pack
+_pack_tail = struct.Struct(f"{_NH - len(STATE_FIELDS)}d").pack_into
 _NOBS = len(OBS_FIELDS)
-_pack_obs = struct.Struct(f"{_NOBS}f").pack_into
+_pack_obs = struct.Struct(f"{_NOBS}f").pack
 _F32 = np.dtype(np.float32)
 _LOW = tuple(OBS_LOW.tolist())
 _HIGH = tuple(OBS_HIGH.tolist())
@@ -388,8 +392,8 @@ class F18Env(gymnasium.Env):
     __slots__ = (
         "_acmi_pending", "_any_failure", "_cap", "_chart", "_cmd", "_corrupt_from", "_done",
         "_env_box", "_episode_count", "_failures", "_h", "_hard_overs", "_hbytes", "_inv_dt",
-        "_last_obs", "_last_xl", "_limits", "_n", "_next_onset", "_noise_sd", "_obs_bytes",
-        "_obs_next", "_obs_rows", "_req", "_reward_config", "_sched", "_segment_end",
+        "_last_obs", "_last_xl", "_limits", "_n", "_next_event", "_next_onset", "_noise_sd",
+        "_obs_bytes", "_obs_next", "_obs_rows", "_req", "_reward_config", "_sched", "_segment_end",
         "_sensor_failures", "_started", "_steps",
     )  # fmt: skip
 
@@ -602,14 +606,22 @@ class F18Env(gymnasium.Env):
         i = sched.segment_index
         if i == len(sched.segments) - 1:  # the last segment's commands hold
             self._segment_end = (math.inf, None, 0)
-            return
-        seg = sched.segments[i]
-        t_end = math.inf if seg.end_time_s is None else seg.end_time_s - 1e-6
-        cond = seg.end_when
-        if cond is None:
-            self._segment_end = (t_end, None, 0)
-        else:  # a "time_s" condition reads update's time argument: state entry 0
-            self._segment_end = (t_end, cond.check, STATE_INDEX[cond.signal])
+        else:
+            seg = sched.segments[i]
+            t_end = math.inf if seg.end_time_s is None else seg.end_time_s - 1e-6
+            cond = seg.end_when
+            if cond is None:
+                self._segment_end = (t_end, None, 0)
+            else:  # a "time_s" condition reads update's time argument: state entry 0
+                self._segment_end = (t_end, cond.check, STATE_INDEX[cond.signal])
+        self._arm_events()
+
+    def _arm_events(self) -> None:
+        """``_next_event = (t, check, index)``: :meth:`_integrate` calls :meth:`_events` at the
+        first plant step with ``time_s >= t`` (a failure due or the segment's end time, the
+        earlier) or where ``check(state[index])`` holds (the segment's ``end_when``)."""
+        t_end, check, i = self._segment_end
+        self._next_event = (min(t_end, self._next_onset), check, i)
 
     def _reset_overrides(self, options: Mapping[str, Any] | None) -> dict[str, float]:
         """The reset options as floats; ``ValueError`` naming an unknown option, a non-finite
@@ -673,9 +685,9 @@ class F18Env(gymnasium.Env):
         if self._done:
             self._raise_done()
         u = self._act(action)
-        xl, costs, n, reason, error = self._integrate(u)
+        xl, sp, sn, sb, su, n, reason, error = self._integrate(u)
         terminated, truncated, reason = self._terminate(reason)
-        reward, terms = self._reward(costs, n, terminated)
+        reward, terms = self._reward(sp, sn, sb, su, n, terminated)
         obs = self._sense(xl, reason)
         info = self._info(xl, reason, u, terms)
         if reason is not None:
@@ -699,29 +711,30 @@ class F18Env(gymnasium.Env):
 
     def _integrate(self, u: tuple[float, float, float]):
         """Stage *integrate*: fly ``frame_skip`` plant steps holding the surface commands ``u``
-        (deg). Each plant step: `F18Plant.step_unchecked`, failures due, the command timeline,
-        the plant step's reward terms (`nnfc_gym.metrics.reward_terms` of the truth), the
-        history row, the envelope box (:meth:`_exit_reason` names a way out); it stops at the
-        step that ends the episode. Returns
-        ``(state, summed (p, nz, beta, rate) costs, plant steps counted, end reason or None,
-        plant error text or None)``; the state is the last one (the last finite one after a
-        plant exception)."""
+        (deg). Each plant step: `F18Plant.step_unchecked`, failures due and the command
+        timeline (:meth:`_events`, only at a plant step where one may act), the plant step's
+        reward terms (`nnfc_gym.metrics.reward_terms` of the truth), the history row, the
+        envelope box (:meth:`_exit_reason` names a way out); it stops at the step that ends the
+        episode. Returns ``(state, p, nz, beta, rate costs summed over the plant steps, plant
+        steps counted, end reason or None, plant error text or None)``; the state is the last
+        one (the last finite one after a plant exception)."""
         u0, u1, u2 = u
         plant_step = self.plant.step_unchecked
-        if self._n + self.frame_skip > self._cap:
+        fs = self.frame_skip
+        row = self._n
+        if row + fs > self._cap:
             self._grow()
         hbytes = self._hbytes
-        row = self._n
         cfg = self._reward_config
         inv_dt = self._inv_dt
         alo, ahi, blo, bhi, nlo, nhi, mlo, mhi, floor = self._env_box
-        t_end, end_check, end_i = self._segment_end
+        t_next, end_check, end_i = self._next_event
         xl = self._last_xl
         pc, nc, bc = self._cmd
         sp = sn = sb = su = 0.0
         n = 0
         reason = error = None
-        for _ in range(self.frame_skip):
+        for _ in range(fs):
             prev = xl
             try:
                 xl = plant_step(u0, u1, u2)
@@ -730,15 +743,13 @@ class F18Env(gymnasium.Env):
                 break
             if not math.isfinite(sum(xl)):
                 reason = "non_finite_state"
-                _pack_row(hbytes, row * _ROW_BYTES, *xl, pc, nc, bc, u0, u1, u2, math.nan)
+                self._n = row
+                self._record(xl, pc, nc, bc, u0, u1, u2, math.nan)
                 row += 1
                 break
-            t = xl[_T]
-            if t >= self._next_onset:
-                self._apply_failures(t)
-            if t >= t_end or (end_check is not None and end_check(xl[end_i])):
-                pc, nc, bc = self._next_commands(xl)
-                t_end, end_check, end_i = self._segment_end
+            if xl[_T] >= t_next or (end_check is not None and end_check(xl[end_i])):
+                pc, nc, bc = self._events(xl)
+                t_next, end_check, end_i = self._next_event
             tp, tn, tb, tu = reward_terms(
                 pc - xl[_P],
                 nc - xl[_NZ],
@@ -753,7 +764,9 @@ class F18Env(gymnasium.Env):
             sb += tb
             su += tu
             n += 1
-            _pack_row(hbytes, row * _ROW_BYTES, *xl, pc, nc, bc, u0, u1, u2, -(tp + tn + tb + tu))
+            at = row * _ROW_BYTES
+            hbytes[at : at + _STATE_BYTES] = _pack_state(*xl)
+            _pack_tail(hbytes, at + _STATE_BYTES, pc, nc, bc, u0, u1, u2, -(tp + tn + tb + tu))
             row += 1
             if not (
                 alo <= xl[_ALPHA] <= ahi
@@ -766,16 +779,23 @@ class F18Env(gymnasium.Env):
                 reason = self._exit_reason(xl)
                 break
         self._n = row
-        self._cmd = (pc, nc, bc)
         if reason != "non_finite_state":
             self._last_xl = xl
-        return xl, (sp, sn, sb, su), n, reason, error
+        return xl, sp, sn, sb, su, n, reason, error
 
-    def _next_commands(self, xl: Sequence[float]) -> tuple[float, float, float]:
-        """The command timeline at the state ``xl``, where a segment may have ended."""
-        cmd = self._sched.update(xl[_T], {name: xl[i] for name, i in self._req})
-        self._arm_schedule()
-        return cmd
+    def _events(self, xl: Sequence[float]) -> tuple[float, float, float]:
+        """At a plant step where something may change (:meth:`_arm_events`): apply the failures
+        due, move the command timeline on if its segment ended; the commands now."""
+        t = xl[_T]
+        if t >= self._next_onset:
+            self._apply_failures(t)
+        t_end, check, i = self._segment_end
+        if t >= t_end or (check is not None and check(xl[i])):
+            self._cmd = self._sched.update(t, {name: xl[j] for name, j in self._req})
+            self._arm_schedule()
+        else:
+            self._arm_events()
+        return self._cmd
 
     def _exit_reason(self, xl: Sequence[float]) -> str:
         """The end reason of a state outside the scenario's envelope box (the test in
@@ -795,10 +815,12 @@ class F18Env(gymnasium.Env):
             return False, True, "time_limit"
         return False, False, None
 
-    def _reward(self, costs, n: int, terminated: bool) -> tuple[float, dict[str, float]]:
+    def _reward(
+        self, sp: float, sn: float, sb: float, su: float, n: int, terminated: bool
+    ) -> tuple[float, dict[str, float]]:
         """Stage *reward*: the env step's reward (minus the mean over its ``n`` plant steps of
-        the summed ``costs``, minus the termination penalty) and its terms for the info."""
-        sp, sn, sb, su = costs
+        the summed p, nz, beta and rate costs, minus the termination penalty) and its terms for
+        the info."""
         if n > 1:
             k = 1.0 / n
             sp *= k
@@ -846,15 +868,37 @@ class F18Env(gymnasium.Env):
         values, clipped into the bounds. After a non-finite state, a copy of the last one."""
         if reason == "non_finite_state":
             return self._last_obs.copy()
-        if xl[_T] >= self._corrupt_from:
-            values = _observation(self._cmd, self._sensed(xl), clip=True)
-        else:
-            values = _observation(self._cmd, xl, clip=False)
+        clip = xl[_T] >= self._corrupt_from
+        x = self._sensed(xl) if clip else xl
+        pc, nc, bc = self._cmd
+        p, q, r, nz, beta = x[_P], x[_Q], x[_R], x[_NZ], x[_BETA]
+        psi = x[_PSI] * RAD_PER_DEG
+        mach, alt, qbar = x[_MACH], x[_ALT], x[_QBAR]
+        values = (
+            pc, nc, bc, pc - p, nc - nz, bc - beta, p, q, r, x[_ALPHA], beta, x[_PHI], x[_THETA],
+            math.sin(psi), math.cos(psi), nz, mach, alt, qbar, x[_LS], x[_RS], x[_RUD],
+        )  # fmt: skip
+        # the truth (no noise or sensor failure) can leave the bounds only in these signals:
+        # commands, angles, surfaces and the errors cannot
+        if clip or not (
+            -1000.0 < p < 1000.0
+            and -1000.0 < q < 1000.0
+            and -1000.0 < r < 1000.0
+            and -50.0 < nz < 50.0
+            and mach <= 5.0
+            and -1000.0 <= alt <= 100000.0
+            and qbar <= 20000.0
+        ):  # NaN fails both tests and stays NaN (as numpy's clip keeps it)
+            values = [
+                lo if v < lo else (hi if v > hi else v)
+                for v, lo, hi in zip(values, _LOW, _HIGH, strict=True)
+            ]
         k = self._obs_next
         if k == _OBS_BLOCK:
             self._new_observations()
             k = 0
-        _pack_obs(self._obs_bytes, k * _OBS_BYTES, *values)
+        at = k * _OBS_BYTES
+        self._obs_bytes[at : at + _OBS_BYTES] = _pack_obs(*values)
         self._obs_next = k + 1
         obs = self._last_obs = self._obs_rows[k]
         return obs
@@ -900,10 +944,12 @@ class F18Env(gymnasium.Env):
 
     def _record(self, x, pc, nc, bc, u0, u1, u2, reward) -> None:
         """Write one history row: the state tuple ``x`` (``STATE_FIELDS``), the commands, the
-        surface commands (deg), the reward (:meth:`_integrate` packs the same row itself)."""
+        surface commands (deg), the reward (:meth:`_integrate` packs its rows the same way)."""
         if self._n >= self._cap:
             self._grow()
-        _pack_row(self._hbytes, self._n * _ROW_BYTES, *x, pc, nc, bc, u0, u1, u2, reward)
+        at = self._n * _ROW_BYTES
+        self._hbytes[at : at + _STATE_BYTES] = _pack_state(*x)
+        _pack_tail(self._hbytes, at + _STATE_BYTES, pc, nc, bc, u0, u1, u2, reward)
         self._n += 1
 
     def _new_history(self, cap: int) -> None:
@@ -994,37 +1040,6 @@ _H0, _H1, _H2 = ACTION_HALF_RANGE_DEG
 
 def _onset(f: scenarios.Failure) -> float:
     return f.onset_s
-
-
-def _observation(cmd, x: Sequence[float], *, clip: bool) -> tuple[float, ...]:
-    """The observation's values (``OBS_FIELDS``) from the commands and the sensed state ``x``
-    (ordered as ``STATE_FIELDS``: the truth, with sensor noise and failures on the
-    `scenarios.SENSED_SIGNALS` entries), clipped into ``[OBS_LOW, OBS_HIGH]``. ``clip=False``
-    promises the truth itself: then only the unbounded signals are checked (commands, angles,
-    surfaces and the errors cannot leave their bounds)."""
-    pc, nc, bc = cmd
-    p, q, r, nz, beta = x[_P], x[_Q], x[_R], x[_NZ], x[_BETA]
-    psi = x[_PSI] * RAD_PER_DEG
-    mach, alt, qbar = x[_MACH], x[_ALT], x[_QBAR]
-    values = (
-        pc, nc, bc, pc - p, nc - nz, bc - beta, p, q, r, x[_ALPHA], beta, x[_PHI], x[_THETA],
-        math.sin(psi), math.cos(psi), nz, mach, alt, qbar, x[_LS], x[_RS], x[_RUD],
-    )  # fmt: skip
-    if not clip and (
-        -1000.0 < p < 1000.0
-        and -1000.0 < q < 1000.0
-        and -1000.0 < r < 1000.0
-        and -50.0 < nz < 50.0
-        and mach <= 5.0
-        and -1000.0 <= alt <= 100000.0
-        and qbar <= 20000.0
-    ):
-        return values
-    # NaN fails both tests and stays NaN (as numpy's clip keeps it)
-    return tuple(
-        lo if v < lo else (hi if v > hi else v)
-        for v, lo, hi in zip(values, _LOW, _HIGH, strict=True)
-    )
 
 
 def _action_entries(action) -> list[float]:

@@ -14,7 +14,6 @@ from gymnasium.error import ResetNeeded
 from gymnasium.utils.env_checker import check_env
 
 import nnfc_gym
-import nnfc_gym.env as env_module
 import scenarios
 from nnfc_gym import metrics
 from nnfc_gym.acmi import FT_TO_M, read_acmi
@@ -468,9 +467,10 @@ def test_observation_clip_path_equals_pack_path():
     for _ in range(50):
         env.step(np.array([0.3, -0.2, 0.4], np.float32))
     x = tuple(env.plant.state_array().tolist())
-    cmd = (20.0, 3.0, 0.0)
-    packed = env_module._observation(cmd, x, clip=False)
-    clipped = env_module._observation(cmd, x, clip=True)
+    env._corrupt_from = math.inf  # the truth: packed as it is
+    packed = env._sense(x, None).copy()
+    env._corrupt_from = -math.inf  # as for a sensed state (nothing to add here): clipped
+    clipped = env._sense(x, None)
     np.testing.assert_array_equal(packed, clipped)
 
 
