@@ -204,6 +204,9 @@ class StateView(Mapping):
         return dict(zip(STATE_FIELDS, self._x, strict=True))
 
 
+_new_object = object.__new__  # a StateView made without running __init__ (F18Env._info)
+
+
 class F18Env(gymnasium.Env):
     """
     ## Description
@@ -931,8 +934,10 @@ class F18Env(gymnasium.Env):
         """Stage *info*: the step's info dict (see the class docstring)."""
         pc, nc, bc = self._cmd
         u0, u1, u2 = u
+        state = _new_object(StateView)  # StateView(xl) without a Python-level __init__ call
+        state._x = xl
         return {
-            "state": StateView(xl),
+            "state": state,
             "commands": {"p_cmd_deg_s": pc, "nz_cmd_g": nc, "beta_cmd_deg": bc},
             "failures": self.plant.failures if self._any_failure else {},
             "segment_index": self._sched.segment_index,
