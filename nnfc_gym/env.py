@@ -722,10 +722,10 @@ class F18Env(gymnasium.Env):
         steps counted, end reason or None, plant error text or None)``; the state is the last
         one (the last finite one after a plant exception)."""
         u0, u1, u2 = u
-        plant_step = self.plant.step_unchecked
-        fs = self.frame_skip
+        plant = self.plant
+        left = self.frame_skip  # plant steps still to fly
         row = self._n
-        if row + fs > self._cap:
+        if row + left > self._cap:
             self._grow()
         hbytes = self._hbytes
         cfg = self._reward_config
@@ -737,10 +737,11 @@ class F18Env(gymnasium.Env):
         sp = sn = sb = su = 0.0
         n = 0
         reason = error = None
-        for _ in range(fs):
+        while left:
+            left -= 1
             prev = xl
             try:
-                xl = plant_step(u0, u1, u2)
+                xl = plant.step_unchecked(u0, u1, u2)
             except (ValueError, RuntimeError, ArithmeticError) as exc:
                 reason, error = "non_finite_state", f"{type(exc).__name__}: {exc}"
                 break
