@@ -664,7 +664,6 @@ class NN2:
         self._u_scale = cfg.u_scale_array
         self._inv_u = 1.0 / self._u_scale
         self._inv_u_t = tuple(self._inv_u.tolist())
-        self._u_exps = np.arange(cfg.u_max_power + 1)
         self._dead_zone = np.array(cfg.dead_zone)
         self._dead_zone_on = any(cfg.dead_zone)
         self._p_key: Any = None
@@ -839,9 +838,30 @@ class NN2:
         return self._u_ad, self._converged
 
     def _beta(self) -> np.ndarray:
-        """The basis ``beta`` (3, 840) of the last output: ``base (x) un^n`` (Eq. 30)."""
-        un_pow = np.array(self._un)[:, None] ** self._u_exps  # = monomials(un, u_max_power)
+        """The basis ``beta`` (3, 840) of the last output: ``base (x) un^n`` (Eq. 30), the one
+        :meth:`update_values` adapts along (``un`` saturated at ``un_max``)."""
+        un_pow = np.array(self._u_powers(1.0, 1.0, 1.0)).reshape(3, self._n_u)
         return np.einsum("b,cn->cbn", self._base_view, un_pow).reshape(3, -1)
+
+    def _u_powers(self, g0: float, g1: float, g2: float) -> list[float]:
+        """``g_i un_i^n`` for ``n = 0..u_max_power``, channel after channel (3 * n_u): the u
+        factor of the basis (Eq. 30) of the last output, scaled by ``g_i``, by repeated
+        products ``((g u) u) u``; ``un = u / u_scale`` saturates at ``un_max``
+        (:class:`NN2Config`). ``g = 1`` gives the powers themselves."""
+        u0, u1, u2 = self._un
+        m = self.config.un_max
+        if m is not None:
+            u0, u1, u2 = (min(max(x, -m), m) for x in (u0, u1, u2))
+        if self._n_u == 4:  # the paper's cubic in u, unrolled
+            v0, v1, v2 = g0 * u0 * u0, g1 * u1 * u1, g2 * u2 * u2
+            return [g0, g0 * u0, v0, v0 * u0, g1, g1 * u1, v1, v1 * u1,
+                    g2, g2 * u2, v2, v2 * u2]  # fmt: skip
+        out = []
+        for g, u in ((g0, u0), (g1, u1), (g2, u2)):
+            for _ in range(self._n_u):
+                out.append(g)
+                g *= u
+        return out
 
     def update(
         self, dt_s: float, e: ArrayLike, e_dot: ArrayLike, beta: ArrayLike | None,
@@ -912,20 +932,10 @@ class NN2:
                 self.weights[...] = w
 
     def _add_step(self, g0: float, g1: float, g2: float) -> None:
-        """``w_i += base (x) (g_i un_i^n)`` (in place, one product): the learning term of one
-        step, ``g_i`` the ``learn`` of :func:`adaptation_terms`; the basis's ``un`` saturates
-        at ``un_max`` (:class:`NN2Config`)."""
-        u0, u1, u2 = self._un
-        m = self.config.un_max
-        if m is not None:
-            u0, u1, u2 = (min(max(x, -m), m) for x in (u0, u1, u2))
-        if self._n_u == 4:  # the paper's cubic in u, unrolled
-            v0, v1, v2 = g0 * u0 * u0, g1 * u1 * u1, g2 * u2 * u2
-            self._c_flat[:] = (g0, g0 * u0, v0, v0 * u0, g1, g1 * u1, v1, v1 * u1,
-                               g2, g2 * u2, v2, v2 * u2)  # fmt: skip
-        else:
-            self._c_flat[:] = [g * u**n for g, u in ((g0, u0), (g1, u1), (g2, u2))
-                               for n in range(self._n_u)]  # fmt: skip
+        """``w_i += base (x) (g_i un_i^n)`` = ``g_i beta_i`` (in place, one product): the learning
+        term of one step, ``g_i`` the ``learn`` of :func:`adaptation_terms`, ``g_i un_i^n``
+        from :meth:`_u_powers`."""
+        self._c_flat[:] = self._u_powers(g0, g1, g2)
         np.dot(self._x_t, self._c, out=self._w_step)
         w = self.weights
         np.add(w, self._w_step_flat, out=w)
