@@ -14,11 +14,23 @@ is what running the env's code between JSBSim steps costs on top (caches and bra
 shared by the two; it tracks how much code and memory the env's step touches).
 
     python benchmarks/env_speed.py [--steps 5000] [--repeats 7]
+
+Wall times on a shared machine move with its load; instruction counts do not. ``--count LOOP``
+runs one of the loops (``raw``, ``fast``, ``env``, ``standin``) once, untimed, with callgrind's
+instrumentation switched on around it only, so
+
+    valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=/dev/null \
+        python benchmarks/env_speed.py --count env --steps 1000
+
+reports ("Collected") the loop's instructions, plus about 0.3 M for switching the
+instrumentation off again: divide by ``--steps`` for instructions per step.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
 import time
 
 import gymnasium
@@ -86,6 +98,28 @@ def _timers(env: F18Env, wrapped, skip4: F18Env, steps: int) -> dict:
     }
 
 
+def _count(timers: dict, loop: str) -> None:
+    """Run one loop (see ``--count``) with callgrind's instrumentation on around it only."""
+    run = timers[loop]
+    pid = str(os.getpid())
+
+    def switch(state: str) -> None:
+        subprocess.run(["callgrind_control", "-i", state, pid], check=True, capture_output=True)
+
+    states = iter(("on", "off"))  # the loop reads the clock once before and once after
+
+    def clock() -> float:
+        switch(next(states, "off"))
+        return 0.0
+
+    original = time.process_time
+    time.process_time = clock
+    try:
+        run()
+    finally:
+        time.process_time = original
+
+
 def _report(best: dict[str, float], env: F18Env, a: argparse.Namespace, steps: int) -> None:
     t = time.process_time()
     for i in range(20):
@@ -120,6 +154,11 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=5000, help="steps per timed run (< 5173)")
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--scenario", default="high-g-turn")
+    ap.add_argument(
+        "--count",
+        choices=("raw", "fast", "env", "standin"),
+        help="run this loop once under callgrind (see the module docstring); no timing",
+    )
     a = ap.parse_args()
 
     env = F18Env(a.scenario)
@@ -127,6 +166,9 @@ def main() -> None:
     skip4 = F18Env(a.scenario, frame_skip=4)
     steps = min(a.steps, env.max_episode_steps - 1)
     timers = _timers(env, wrapped, skip4, steps)
+    if a.count:
+        _count(timers, a.count)
+        return
     best = dict.fromkeys(timers, 0.0)
     for _ in range(a.repeats):  # alternate the loops; keep each one's best rate
         for key, run in timers.items():
