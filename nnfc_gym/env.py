@@ -745,7 +745,7 @@ class F18Env(gymnasium.Env):
             except (ValueError, RuntimeError, ArithmeticError) as exc:
                 reason, error = "non_finite_state", f"{type(exc).__name__}: {exc}"
                 break
-            if not math.isfinite(sum(xl)):
+            if not math.isfinite(sum(xl, 0.0)):  # a float start: sum's float loop from the start
                 reason = "non_finite_state"
                 self._n = row
                 self._record(xl, pc, nc, bc, u0, u1, u2, math.nan)
