@@ -25,9 +25,13 @@ none were limited. Two stages turn that into a command the aircraft can use:
   a fraction of a stabilator's), so the healthy one weighs roll against pitch with
   ``roll_weight`` (pure pitch priority lets the roll run away; measured, see
   ``agents.fl_policy.FLConfig.failed_roll_weight``). In the agents' degraded mode
-  (``agents.fl_policy.FLConfig.failed_stab_degraded``, the default) the weight is 0 and the
-  rudder is held near neutral (``rudder_limit_deg``), so the inverse does not spend it on a
-  roll it cannot win.
+  (``agents.fl_policy.FLConfig.failed_stab_degraded``, the default) the weight is 0.
+- **Sideslip before roll** (:func:`yaw_balance`, ``yaw_row``): the inverse solved its rudder
+  together with the stabilator roll it asked for; when the allocation moves a stabilator away
+  from that (travel, pitch priority, a flagged surface) the rudder is re-solved, with the
+  control derivatives, for the yawing moment the inverse asked for, so it does not spend its
+  travel on a roll the stabilators no longer make (the sideslip it then builds in a fast roll
+  turns into angle of attack, ``alpha' = q - p beta``, and past the g limit).
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ from collections.abc import Sequence
 
 Vec3 = tuple[float, float, float]
 
-__all__ = ["SurfaceMonitor", "allocate", "stab_pitch_priority"]
+__all__ = ["SurfaceMonitor", "allocate", "stab_pitch_priority", "yaw_balance"]
 
 
 def stab_pitch_priority(d_left: float, d_right: float, lo: float, hi: float) -> tuple[float, float]:
@@ -58,7 +62,7 @@ def stab_pitch_priority(d_left: float, d_right: float, lo: float, hi: float) -> 
 def allocate(
     d_des: Vec3, act: Vec3, failed: tuple[bool, bool, bool],
     travel: Sequence[tuple[float, float]], roll_weight: float = 0.0,
-    rudder_limit_deg: float | None = None,
+    rudder_limit_deg: float | None = None, yaw_row: Vec3 | None = None,
 ) -> Vec3:  # fmt: skip
     """The surface commands (deg) for the inverse's deflections ``d_des`` (deg) with pitch
     before roll (:func:`stab_pitch_priority`), the surfaces' measured positions ``act`` (deg),
@@ -70,7 +74,9 @@ def allocate(
     rudder command is also held within +-``rudder_limit_deg`` of neutral, so the inverse
     cannot spend the rudder on a roll it cannot win (its roll power is a fraction of the
     failed stabilator's; the yaw rate that builds drives the roll-yaw inertial coupling into
-    pitch); beta and yaw damping keep that much authority."""
+    pitch); beta and yaw damping keep that much authority. With ``yaw_row`` (dCn per deg of
+    each surface) the rudder is first re-solved by :func:`yaw_balance` whenever the stabilator
+    commands differ from ``d_des`` (unchanged bit for bit otherwise)."""
     (lo, hi), _, (rlo, rhi) = travel
     d0, d1, d2 = d_des
     f0, f1, f2 = failed
@@ -90,10 +96,25 @@ def allocate(
     if f2:
         d2 = act[2]
     else:
+        if yaw_row is not None and (d0 != d_des[0] or d1 != d_des[1]):
+            d2 = yaw_balance(d_des, (d0, d1), yaw_row)
         if rudder_limit_deg is not None and f0 != f1:
             rlo, rhi = max(rlo, -rudder_limit_deg), min(rhi, rudder_limit_deg)
         d2 = rlo if d2 < rlo else (rhi if d2 > rhi else d2)
     return d0, d1, d2
+
+
+def yaw_balance(d_des: Vec3, stabs: tuple[float, float], yaw_row: Vec3) -> float:
+    """The rudder command (deg) that keeps the yawing moment the inverse asked for when the
+    stabilators are commanded to ``stabs`` (deg) instead of its ``d_des`` (deg): with the yaw
+    row of the control derivatives ``yaw_row`` (dCn per deg of left stab, right stab, rudder),
+    ``d_r = d_des_r - (Bn_l (l - l_des) + Bn_r (r - r_des)) / Bn_rud``. The rudder then answers
+    sideslip and yaw, not the roll the allocation gave up (reconfiguration by the model's
+    control derivatives; the rudder's own yaw power is the largest of the three)."""
+    n0, n1, n2 = yaw_row
+    if not n2:
+        return d_des[2]
+    return d_des[2] - (n0 * (stabs[0] - d_des[0]) + n1 * (stabs[1] - d_des[1])) / n2
 
 
 class SurfaceMonitor:

@@ -505,6 +505,17 @@ class CommandAugmentation:
             xddot_c,
         )
 
+    def release_roll(self, phi_rad: float, phi_dot_rad_s: float) -> None:
+        """Give up the roll attitude reference (a degraded mode's stage): the roll channel's
+        ``x_c``, ``x_c'`` become the measured bank angle (rad) and its rate (rad/s), ``x_c''``
+        and the roll hedge offset zero, so neither the PD law nor the hedge nor NN2 winds up
+        on a roll the surfaces cannot stop. Pitch and yaw are untouched."""
+        (_, c1, c2), (_, d1, d2), (_, a1, a2) = self._x_c, self._xdot_c, self._xddot_c
+        self._x_c, self._xdot_c = (phi_rad, c1, c2), (phi_dot_rad_s, d1, d2)
+        self._xddot_c = (0.0, a1, a2)
+        (_, h1, h2), (_, hd1, hd2) = self._h, self._h_dot
+        self._h, self._h_dot = (0.0, h1, h2), (0.0, hd1, hd2)
+
     def rate_command(
         self, nz_cmd: float, p: float, alpha: float, beta: float, nz: float, mach: float,
         qbar_psf: float, vt_fps: float, trig: Trig,

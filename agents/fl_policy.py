@@ -256,9 +256,10 @@ class FLConfig:
     only with ``failed_stab_degraded`` False (the degraded mode gives roll weight 0)."""
     failed_stab_degraded: bool = True
     """Degraded mode once the surface monitor flags exactly one stabilator (beyond the paper):
-    the healthy stabilator gets roll weight 0 (all of it goes to pitch), the rudder is held
-    within +-``failed_stab_rudder_deg`` (:func:`agents.allocation.allocate`) and the CAS's g
-    limits become ``failed_stab_nz_limits_g``, for the rest of the episode. The aircraft then
+    the healthy stabilator gets roll weight 0 (all of it goes to pitch), the rudder answers yaw
+    only (``yaw_balance``, within ``failed_stab_rudder_deg``), the roll reference follows the
+    aircraft (``failed_stab_release_roll``) and the CAS's g limits become
+    ``failed_stab_nz_limits_g``, for the rest of the episode. The aircraft then
     rolls at whatever rate the failed surface imposes; what it must not do is spend the rudder
     against that roll: the yaw rate it builds (29-54 deg/s measured) couples inertially into
     pitch, ``(Izz - Ixx) / Iyy p r``, up to 80 deg/s^2 nose-up at p = 150-230 deg/s, past
@@ -268,9 +269,13 @@ class FLConfig:
     7.6-9.2 g, all on high-g and wind-up turns) with it; the 14 stuck stabilators: 8 (5 over-g)
     and 11 (none). Nominal flights never enter it (the monitor does not fire on healthy
     actuators), so they are unchanged bit for bit."""
-    failed_stab_rudder_deg: float = 0.5
-    """The degraded mode's rudder limit (deg from neutral): enough for beta and yaw damping,
-    too little to fight the roll (the rudder's roll power is a fraction of a stabilator's)."""
+    failed_stab_rudder_deg: float | None = None
+    """The degraded mode's rudder limit (deg from neutral; None: the rudder's travel). It was
+    0.5 deg, to stop the inverse spending the rudder on a roll it cannot win (up to +27 deg);
+    with ``yaw_balance`` the rudder answers the yawing moment only, and holding it at 0.5 deg
+    left 2-4 deg of sideslip that the roll (150-180 deg/s) turned into angle of attack,
+    ``alpha' = q - p beta``: 7-7.8 g against a 4-5.5 g reference on sample 9; with the
+    travel the rudder holds beta near 0 at about 5.5 deg (max nz 5.97 g)."""
     failed_stab_nz_limits_g: tuple[float, float] = FSR_LIMITS_G
     """The degraded mode's g limits (g; the CAS's ``envelope.nz_g``, less its margin): the
     rolling-pull (abrupt full-stick roll) design limits :data:`FSR_LIMITS_G`, since the aircraft
@@ -280,6 +285,22 @@ class FLConfig:
     over-gs are uncommanded (nz 7.8 g against a 4 g reference, sample 9), and a tighter
     rolling-pull ceiling, a faster nz loop, less p tan(alpha) yaw coordination or a
     roll-sideslip term in the pitch command each made them worse on samples 9 and 47."""
+    failed_stab_release_roll: bool = True
+    """In the degraded mode, give up the roll attitude reference
+    (:meth:`agents.cas.CommandAugmentation.release_roll`): the roll channel follows the
+    measured bank angle and rate, so its error, the hedge's roll offset and NN2's roll
+    adaptation stay at zero. Without it the hedge's roll offset reached -880 deg and NN2's
+    roll output 680 rad/s^2 at each bank-angle wrap (sample 9); the roll demand this fed the
+    inverse also reached pitch and yaw through the cross terms. failure-campaign seed 0, the
+    43 stabilator hard-overs and stuck stabilators of samples 0-149, nn1+nn2 with
+    ``yaw_balance``: 6 over-g without it (8.2-9.2 g, all high-g turns), none with it."""
+    yaw_balance: bool = True
+    """Sideslip before roll in the allocation (beyond the paper;
+    :func:`agents.allocation.yaw_balance`): when the allocation moves a stabilator away from
+    the inverse's deflection (travel, pitch priority, a flagged surface), the rudder is re-solved
+    with the control derivatives (:class:`ControlDerivativeTable`) for the yawing moment the
+    inverse asked for, instead of the inverse's rudder, which was solved with the roll the
+    stabilators no longer give. Commands inside travel are unchanged bit for bit."""
     surface_monitor: bool = True
     """Detect a surface that does not follow its command (stuck, hard-over) from the measured
     positions (:class:`agents.allocation.SurfaceMonitor`) and allocate around it (with
@@ -420,6 +441,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self._thrust = 0.0
         self._accepted: tuple[float, float, float, int] | None = None
         self.cas.config = self.config.cas  # leave the degraded mode's g limits
+        self._degraded = False
         self.cas.reset()
         if self.monitor is not None:
             self.monitor.reset()
@@ -469,6 +491,10 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             math.atan2(o[_SINPSI], o[_COSPSI]), o[_NZ], mach, qbar, vt, trig, rows,
         )  # fmt: skip
         xdot = mat3_vec(rows, p, q, r)  # Euler rates x' = T w, then T' w
+        if self._degraded and self.config.failed_stab_release_roll:
+            self.cas.release_roll(x[0], xdot[0])  # the roll channel follows the aircraft
+            x_c, xdot_c = (x[0], x_c[1], x_c[2]), (xdot[0], xdot_c[1], xdot_c[2])
+            xddot_c = (0.0, xddot_c[1], xddot_c[2])
         tw = euler_rate_dot_w(trig, xdot[0], xdot[1], q, r)
         e, e_dot, v = pd_law(x, x_c, xdot_c, xddot_c, xdot, self._gains)
         bank = self._bank
@@ -484,7 +510,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             c_v = required_coefficients(v, tw, trig, self._j_t, bias, qs)
         d_des, nn1_d, exact, lin = self.invert(o, vt, c_req, c_v, bank)
         act = (o[_LS], o[_RS], o[_RUD])
-        d = self.allocate(d_des, act)
+        d = self.allocate(d_des, act, (alpha, mach))
         if self.config.hedging:
             b = tuple(lin[1].ravel().tolist()) if lin is not None else None
             self.hedge(d_des, d, act, b, alpha, mach, qs, rows)
@@ -575,7 +601,9 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             )
         return d, nn1_d, exact, lin
 
-    def allocate(self, d_des: Vec3, act: Vec3) -> Vec3:
+    def allocate(
+        self, d_des: Vec3, act: Vec3, condition: tuple[float, float] | None = None
+    ) -> Vec3:
         """The surface commands (deg) for the inverse's deflections ``d_des`` (deg) given the
         measured positions ``act`` (deg): the surface monitor's update, then the allocation with
         pitch before roll around the surfaces it flags (:func:`agents.allocation.allocate`), or
@@ -584,11 +612,13 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         failed = (False, False, False) if mon is None else mon.update(act)
         cfg = self.config
         if cfg.pitch_priority:
-            w, rud = cfg.failed_roll_weight, None
+            w, rud, yaw = cfg.failed_roll_weight, None, None
             if cfg.failed_stab_degraded and failed[0] != failed[1]:
                 w, rud = 0.0, cfg.failed_stab_rudder_deg
                 self.enter_degraded_mode()
-            d = allocate(d_des, act, failed, _TRAVEL_T, w, rud)
+            if cfg.yaw_balance and condition is not None:
+                yaw = self._control_derivatives(*condition)[6:9]
+            d = allocate(d_des, act, failed, _TRAVEL_T, w, rud, yaw)
         else:
             d = clip_to_travel(d_des)
         if mon is not None:
@@ -598,6 +628,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
     def enter_degraded_mode(self) -> None:
         """The degraded mode's g limits (``FLConfig.failed_stab_nz_limits_g``, g) on the CAS
         from the next step on (the rest of the episode; :meth:`reset` restores them)."""
+        self._degraded = True
         lim = self.config.failed_stab_nz_limits_g
         env = self.cas.config.envelope
         if env.nz_g != lim:

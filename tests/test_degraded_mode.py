@@ -39,8 +39,9 @@ def ndi():
 @pytest.mark.parametrize("failed", [(True, False, False), (False, True, False)])
 def test_flagged_stabilator_gives_the_healthy_one_no_roll_share(ndi, failed):
     """Degraded mode: the healthy stabilator takes the whole symmetric (pitch) share, 2 s - x,
-    whatever the roll demand; the rudder is held within +-0.5 deg; the CAS's g limits become
-    the rolling-pull ones; reset leaves the mode."""
+    whatever the roll demand; the rudder keeps its travel (``failed_stab_rudder_deg`` None; with
+    the flight condition given it is re-solved for yaw, tests/test_fl_protection.py); the CAS's
+    g limits become the rolling-pull ones; reset leaves the mode."""
     ndi.reset()
     ndi.monitor.failed = failed  # as the monitor latches it (the agent's own detection)
     x = 10.5  # the failed surface's measured position (deg): a hard-over to the high end
@@ -50,7 +51,7 @@ def test_flagged_stabilator_gives_the_healthy_one_no_roll_share(ndi, failed):
     healthy = d[1] if failed[0] else d[0]
     assert healthy == pytest.approx(2.0 * -2.0 - x)  # roll weight 0: pitch only
     assert (d[0] if failed[0] else d[1]) == x
-    assert d[2] == 0.5
+    assert d[2] == 8.0
     assert ndi.cas.config.envelope.nz_g == FSR_LIMITS_G
     ndi.reset()
     assert ndi.cas.config.envelope.nz_g == ndi.config.cas.envelope.nz_g != FSR_LIMITS_G

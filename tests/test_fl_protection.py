@@ -1,0 +1,89 @@
+"""Envelope protection of the feedback-linearizing agents on failures their monitor cannot
+name or that leave them rolling (agents.fl_policy.FLConfig.yaw_balance,
+failed_stab_release_roll; agents.allocation.yaw_balance): short flights of failure-campaign
+samples (seed 0) that ended past the g limit before."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import gymnasium
+import pytest
+
+import nnfc_gym
+import scenarios
+from agents.allocation import allocate, yaw_balance
+from nnfc_gym.bench import registry
+from scenarios import Failure, Range
+from scenarios.families import OVER_G_G
+
+TRAVEL = ((-24.0, 10.5), (-24.0, 10.5), (-30.0, 30.0))
+YAW_ROW = (-0.0004, 0.0004, -0.0025)  # dCn per deg (left stab, right stab, rudder)
+
+
+def test_yaw_balance_keeps_the_yawing_moment_of_the_inverse():
+    d_des = (8.0, -30.0, 4.0)
+    stabs = (-4.0, -24.0)  # what the allocation gave (pitch before roll)
+    rudder = yaw_balance(d_des, stabs, YAW_ROW)
+    n_des = sum(n * d for n, d in zip(YAW_ROW, d_des, strict=True))
+    n_got = sum(n * d for n, d in zip(YAW_ROW, (*stabs, rudder), strict=True))
+    assert n_got == pytest.approx(n_des, abs=1e-15)
+
+
+def test_allocate_rebalances_the_rudder_only_when_a_stabilator_moved():
+    inside = (-4.0, -2.0, 12.0)
+    assert allocate(inside, (0.0,) * 3, (False,) * 3, TRAVEL, 0.0, None, YAW_ROW) == inside
+    d_des = (8.0, -30.0, 4.0)  # beyond travel: pitch priority cuts the roll part
+    d = allocate(d_des, (0.0,) * 3, (False,) * 3, TRAVEL, 0.0, None, YAW_ROW)
+    assert d[:2] == allocate(d_des, (0.0,) * 3, (False,) * 3, TRAVEL)[:2]
+    assert d[2] == pytest.approx(yaw_balance(d_des, d[:2], YAW_ROW)) != d_des[2]
+
+
+def _fly(sc: scenarios.Scenario, **config) -> tuple[str, float, float]:
+    """nn1+nn2 on ``sc`` (seed 0) with FLConfig overrides: (end reason, min nz, max nz) in g."""
+    env = gymnasium.make(nnfc_gym.ENV_ID, scenario=sc)
+    agent = registry.make("nn1+nn2", dt_s=env.unwrapped.dt, exact_alongside=False)
+    agent.config = replace(agent.config, **config)
+    obs, _ = env.reset(seed=0)
+    agent.reset()
+    lo, hi = 1.0, 1.0
+    while True:
+        obs, _, terminated, truncated, info = env.step(agent.predict(obs)[0])
+        nz = info["state"]["nz_g"]
+        lo, hi = min(lo, nz), max(hi, nz)
+        if terminated or truncated:
+            return info["end_reason"], lo, hi
+
+
+def _at(name: str, mach: float, altitude_ft: float, heading_deg: float, failure: Failure,
+        duration_s: float | None = None) -> scenarios.Scenario:  # fmt: skip
+    sc = scenarios.load(name)
+    initial = replace(sc.initial, mach=Range.fixed(mach), altitude_ft=Range.fixed(altitude_ft),
+                      heading_deg=Range.fixed(heading_deg))  # fmt: skip
+    return replace(sc, initial=initial, failures=(failure,),
+                   duration_s=duration_s or sc.duration_s)  # fmt: skip
+
+
+def test_lost_stabilator_effectiveness_in_a_wind_up_turn_stays_inside_the_g_limits():
+    """failure-campaign sample 32: the right stabilator loses its effectiveness (x0.005) at
+    6.98 s of the wind-up turn (Mach 0.885, 14,738 ft). The monitor cannot see it (the surface
+    still moves); pitch priority pins it at -24 deg and the inverse's rudder, solved for the
+    roll that surface no longer gives, went to +27 deg: 8 deg of sideslip in a 150 deg/s roll
+    and 10 g at 13.3 s. With the rudder re-solved for the yawing moment (``yaw_balance``) the
+    18 s complete inside -3.0 / +7.5 g. About 4 s of flight."""
+    failure = Failure("right_stabilator", "effectiveness", 0.0048, 6.984)
+    end, lo, hi = _fly(_at("wind-up-turn", 0.8854, 14737.8, 344.56, failure))
+    assert end == "time_limit"
+    assert OVER_G_G[0] < lo and hi < OVER_G_G[1]
+
+
+def test_stabilator_hard_over_in_a_high_g_turn_releases_the_roll_reference():
+    """failure-campaign sample 47: the left stabilator hard-over to +10.5 deg at 0.48 s of the
+    high-g turn (Mach 0.729, 14,736 ft). In the degraded mode the aircraft rolls at 100-130
+    deg/s for good; tracking the roll reference wound the hedge and NN2's roll channel up and
+    crossed 7.5 g at 18.1 s. With the roll reference following the aircraft
+    (``failed_stab_release_roll``) the first 18.6 s stay inside the g limits. About 4 s."""
+    failure = Failure("left_stabilator", "hard_over", None, 0.484, limit="high")
+    end, lo, hi = _fly(_at("high-g-turn", 0.7294, 14736.3, 98.15, failure, duration_s=18.6))
+    assert end == "time_limit"
+    assert OVER_G_G[0] < lo and hi < OVER_G_G[1]
