@@ -1,4 +1,5 @@
-"""Control allocation with priorities and surface-failure detection (beyond the paper).
+"""Control allocation with priorities, surface-failure and feedback-delay detection (beyond the
+paper).
 
 The inverse (NN1 or the exact one) returns the deflections (deg; left stabilator, right
 stabilator, rudder) that would produce the three required moments if every surface worked and
@@ -32,6 +33,9 @@ none were limited. Two stages turn that into a command the aircraft can use:
   control derivatives, for the yawing moment the inverse asked for, so it does not spend its
   travel on a roll the stabilators no longer make (the sideslip it then builds in a fast roll
   turns into angle of attack, ``alpha' = q - p beta``, and past the g limit).
+- :class:`FeedbackDelayMonitor` detects a delayed body-rate sensor from the kinematic
+  consistency of the measured attitude and rates, and estimates the delay (the agents then fly
+  a Smith predictor on that rate: ``agents.fl_policy.FLConfig.delay_monitor``).
 """
 
 from __future__ import annotations
@@ -41,7 +45,13 @@ from collections.abc import Sequence
 
 Vec3 = tuple[float, float, float]
 
-__all__ = ["SurfaceMonitor", "allocate", "stab_pitch_priority", "yaw_balance"]
+__all__ = [
+    "FeedbackDelayMonitor",
+    "SurfaceMonitor",
+    "allocate",
+    "stab_pitch_priority",
+    "yaw_balance",
+]
 
 
 def stab_pitch_priority(d_left: float, d_right: float, lo: float, hi: float) -> tuple[float, float]:
@@ -188,3 +198,92 @@ class SurfaceMonitor:
             m[i] += -s if step < -s else (s if step > s else step)
             if not math.isfinite(m[i]):
                 m[i] = lag[i] = last[i] = d[i]
+
+
+class FeedbackDelayMonitor:
+    """Detects a delayed body-rate sensor from the agent's own observation: the kinematic
+    consistency of the measured Euler angles and the measured body rates ``w`` (rad, rad/s).
+
+    The mismatch ``m`` integrates ``x_k - x_{k-1} - dt T w`` (Euler angles, trapezoid) with a
+    leak ``leak_rad_s``; taken to body axes (``T^-1 m``), a rate delayed by ``tau`` gives
+    ``~ integral of w over the last tau ~ tau w`` on its own axis and nothing on the others;
+    with healthy sensors it stays at the integration error (estimates below 0.015 s on the
+    paper's maneuvers, sensor noise included). Both are high-passed (``highpass_s``; a
+    constant rate bias gives a constant mismatch) and each axis's delay is their regression over
+    a sliding window (``window_s``), ``tau = <d w> / <w^2>``, read only while that rate moves by
+    more than ``min_rate_rad_s`` RMS. A delay above ``delay_threshold_s`` for ``confirm_s``
+    flags its axis; flags latch for the episode and :attr:`delays_s` keeps each flagged axis's
+    largest estimate since."""
+
+    def __init__(
+        self, dt_s: float, leak_rad_s: float = 2.0, highpass_s: float = 1.0,
+        window_s: float = 1.0, min_rate_rad_s: float = math.radians(3.0),
+        delay_threshold_s: float = 0.05, confirm_s: float = 0.2,
+    ):  # fmt: skip
+        if not (dt_s > 0.0 and highpass_s > 0.0 and window_s > 0.0):
+            raise ValueError("dt_s, highpass_s and window_s must be > 0")
+        self.dt_s = dt_s
+        self._leak = 1.0 - leak_rad_s * dt_s
+        self._a_hp, self._a_w = min(dt_s / highpass_s, 1.0), min(dt_s / window_s, 1.0)
+        self._min_sxx = min_rate_rad_s**2
+        self.delay_threshold_s, self._confirm = delay_threshold_s, max(1, round(confirm_s / dt_s))
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the history and the flags (start of an episode)."""
+        self._prev: tuple[Vec3, Vec3] | None = None
+        self._m = [0.0, 0.0, 0.0]
+        self._d_bar = [0.0, 0.0, 0.0]
+        self._w_bar = [0.0, 0.0, 0.0]
+        self._sdw = [0.0, 0.0, 0.0]
+        self._sww = [0.0, 0.0, 0.0]
+        self._count = [0, 0, 0]
+        self._steps = 0
+        self.flagged: tuple[bool, bool, bool] = (False, False, False)
+        """Per body rate (p, q, r): flagged as delayed."""
+        self.delays_s = [0.0, 0.0, 0.0]
+        """Per body rate, the largest delay estimate (s) since its flag (0 before)."""
+        self.detected_step: list[int | None] = [None, None, None]
+        """The step (1 = the episode's first) at which each rate was flagged, or None."""
+
+    def estimates_s(self) -> Vec3:
+        """This step's delay estimate (s) per body rate (0 while it does not move)."""
+        e = [
+            sdw / sww if sww > self._min_sxx else 0.0
+            for sdw, sww in zip(self._sdw, self._sww, strict=True)
+        ]
+        return e[0], e[1], e[2]
+
+    def update(self, x: Vec3, xdot: Vec3, w: Vec3, trig: tuple[float, ...]) -> bool:
+        """One step with the measured Euler angles ``x`` (rad), ``xdot = T w`` (rad/s) of the
+        measured body rates ``w`` (rad/s) and ``trig`` (``agents.cas.attitude_trig``, for
+        ``T^-1``); returns whether any rate is flagged."""
+        self._steps += 1
+        prev, self._prev = self._prev, (x, xdot)
+        if prev is None:
+            self._w_bar = list(w)
+            return False
+        (px, pxd), h, m = prev, 0.5 * self.dt_s, self._m
+        for i in range(3):
+            dx = (x[i] - px[i] + math.pi) % (2.0 * math.pi) - math.pi
+            m[i] = self._leak * m[i] + dx - h * (xdot[i] + pxd[i])
+        sp, cp, st, ct, _ = trig[:5]
+        d = (m[0] - st * m[2], cp * m[1] + sp * ct * m[2], -sp * m[1] + cp * ct * m[2])
+        a_hp, a_w, flags = self._a_hp, self._a_w, list(self.flagged)
+        for i in range(3):
+            self._d_bar[i] += (d[i] - self._d_bar[i]) * a_hp
+            self._w_bar[i] += (w[i] - self._w_bar[i]) * a_hp
+            dh, wh = d[i] - self._d_bar[i], w[i] - self._w_bar[i]
+            self._sdw[i] += (dh * wh - self._sdw[i]) * a_w
+            self._sww[i] += (wh * wh - self._sww[i]) * a_w
+        for i, est in enumerate(self.estimates_s()):
+            if flags[i]:
+                self.delays_s[i] = max(self.delays_s[i], est)
+            elif est > self.delay_threshold_s:
+                self._count[i] += 1
+                if self._count[i] >= self._confirm:
+                    flags[i], self.delays_s[i], self.detected_step[i] = True, est, self._steps
+            else:
+                self._count[i] = 0
+        self.flagged = (flags[0], flags[1], flags[2])
+        return flags[0] or flags[1] or flags[2]

@@ -24,12 +24,13 @@ from __future__ import annotations
 
 import copy
 import math
+from collections import deque
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal, Protocol
 
 import numpy as np
 
-from agents.allocation import SurfaceMonitor, allocate
+from agents.allocation import FeedbackDelayMonitor, SurfaceMonitor, allocate
 from agents.basis import GaussianBank
 from agents.cas import (
     CASConfig,
@@ -301,6 +302,20 @@ class FLConfig:
     with the control derivatives (:class:`ControlDerivativeTable`) for the yawing moment the
     inverse asked for, instead of the inverse's rudder, which was solved with the roll the
     stabilators no longer give. Commands inside travel are unchanged bit for bit."""
+    delay_monitor: bool = True
+    """Delayed-feedback protection (beyond the paper): the delay monitor
+    (:class:`agents.allocation.FeedbackDelayMonitor`) checks the measured attitude against
+    the integral of the measured body rates; once it flags a rate as delayed by ``tau``
+    (latched for the episode), the agent flies a Smith predictor on it: the measurement plus
+    the body accelerations its inverse asked for over the last ``tau``
+    (:meth:`FeedbackLinearizingPolicy.delay_compensated`). A 0.12-0.2 s delay on q costs the
+    8.8 rad/s attitude loops 60-100 deg of phase: a +-20 deg/s pitch limit cycle and 9.2 g
+    (failure-campaign sample 18), 10 g (samples 4, 26, 28). Detection, seed 0: 0.8-2.3 s
+    after the onset (estimates 0.09-0.19 s for true 0.12-0.20 s). Lowering the attitude
+    loops' bandwidth to 0.5 rad of phase over the estimate instead made samples 18 and 42 end
+    at 10 g: the delayed rate also feeds the inverse's damping and gyroscopic terms and the nz
+    loop's assumed lag. Healthy sensors never flag (estimates at most 0.015 s on the paper's
+    maneuvers, sensor noise included), so nominal flights are unchanged bit for bit."""
     surface_monitor: bool = True
     """Detect a surface that does not follow its command (stuck, hard-over) from the measured
     positions (:class:`agents.allocation.SurfaceMonitor`) and allocate around it (with
@@ -365,6 +380,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self._kd_ro.setflags(write=False)
         self._gains = (tuple(self.kp.tolist()), tuple(self.kd.tolist()))
         dt = self._dt = cfg.cas.dt_s
+        self.delay_monitor = FeedbackDelayMonitor(dt) if cfg.delay_monitor else None
         lags = np.array([STAB_LAG_RAD_S, STAB_LAG_RAD_S, RUDDER_LAG_RAD_S])
         lag_dt = 1.0 - np.exp(-lags * dt)
         rate_dt = np.array([SURFACE_RATE_LIMITS_DEG_S[a] for a in ACTION_SURFACES]) * dt
@@ -445,6 +461,9 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self.cas.reset()
         if self.monitor is not None:
             self.monitor.reset()
+        if self.delay_monitor is not None:
+            self.delay_monitor.reset()
+        self._accel_history: deque[Vec3] = deque(maxlen=max(1, round(0.5 / self._dt)))
         if self.adaptive is not None:
             self.adaptive.reset()
         self._last: tuple | None = None
@@ -480,12 +499,14 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         """One control step (Fig. 4) on the observation as floats; returns the action."""
         o = obs if self._outlier is None else self.screen_rates(obs)
         k = RAD_PER_DEG
-        p, q, r = o[_P] * k, o[_Q] * k, o[_R] * k
         alpha, phi, theta = o[_ALPHA] * k, o[_PHI] * k, o[_THETA] * k
-        mach, alt, qbar = o[_MACH], o[_ALT], o[_QBAR]
-        vt = mach * sound_speed_fps(alt)
         trig = attitude_trig(phi, theta)
         rows = euler_rate_rows(trig)
+        if self.delay_monitor is not None:
+            o = self.delay_compensated(o, trig, rows)
+        p, q, r = o[_P] * k, o[_Q] * k, o[_R] * k
+        mach, alt, qbar = o[_MACH], o[_ALT], o[_QBAR]
+        vt = mach * sound_speed_fps(alt)
         x, x_c, xdot_c, xddot_c = self.cas.advance(
             o[_PCMD] * k, o[_NZCMD], p, q, r, alpha, o[_BETA] * k, phi, theta,
             math.atan2(o[_SINPSI], o[_COSPSI]), o[_NZ], mach, qbar, vt, trig, rows,
@@ -500,6 +521,9 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         bank = self._bank
         u_ad, converged = self.adaptive_term(mach, alpha, alt, v, bank)
         u = (v[0] - u_ad[0], v[1] - u_ad[1], v[2] - u_ad[2])
+        if self.delay_monitor is not None:  # the body accelerations asked for (Smith predictor)
+            a = body_accel_values(u[0] - tw[0], u[1] - tw[1], u[2] - tw[2], trig)
+            self._accel_history.append(a)
         ref, arm, thrust = self._ref, self._thrust_arm, self._thrust_at(mach, alt)
         qs = (qbar * ref[0], qbar * ref[1], qbar * ref[2])
         bias = euler_bias(p, q, r, self._j_t, (arm[0] * thrust, arm[1] * thrust, arm[2] * thrust))
@@ -522,6 +546,25 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         action = surfaces_to_action(d)
         self.after_step(obs, action)
         return action
+
+    def delay_compensated(self, o: list[float], trig: Trig, rows: Rows) -> list[float]:
+        """The delay monitor's step on the measured attitude and body rates of the
+        observation ``o`` (floats, deg, deg/s; ``trig`` and ``T`` of its attitude), and the
+        observation to fly on: ``o`` itself, or a copy in which each rate the monitor flags as
+        delayed by ``tau`` (``FLConfig.delay_monitor``) is a Smith predictor's, the measurement
+        plus the body accelerations the inverse asked for over the last ``tau`` (the dynamics
+        it imposes, Eqs. 7-8), so the loops do not close through the delay."""
+        mon, k = self.delay_monitor, RAD_PER_DEG
+        w = (o[_P] * k, o[_Q] * k, o[_R] * k)
+        x = (o[_PHI] * k, o[_THETA] * k, math.atan2(o[_SINPSI], o[_COSPSI]))
+        if not mon.update(x, mat3_vec(rows, *w), w, trig):
+            return o
+        o, hist, dt = list(o), list(self._accel_history), self._dt
+        for i, j in enumerate((_P, _Q, _R)):
+            if mon.flagged[i]:
+                n = min(len(hist), round(mon.delays_s[i] / dt))
+                o[j] += math.degrees(dt * sum(a[i] for a in hist[len(hist) - n :]))
+        return o
 
     def after_step(self, obs: list[float], action: np.ndarray) -> None:
         """Hook run at the end of every control step, after the adaptive element's update and

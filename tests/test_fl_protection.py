@@ -1,10 +1,12 @@
-"""Envelope protection of the feedback-linearizing agents on failures their monitor cannot
-name or that leave them rolling (agents.fl_policy.FLConfig.yaw_balance,
-failed_stab_release_roll; agents.allocation.yaw_balance): short flights of failure-campaign
-samples (seed 0) that ended past the g limit before."""
+"""Envelope protection of the feedback-linearizing agents on failures their surface monitor
+cannot name, that leave them rolling, or that delay their feedback
+(agents.fl_policy.FLConfig.yaw_balance, failed_stab_release_roll, delay_monitor;
+agents.allocation.yaw_balance, FeedbackDelayMonitor): unit checks and short flights of
+failure-campaign samples (seed 0) that ended past the g limit before."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import gymnasium
@@ -12,7 +14,8 @@ import pytest
 
 import nnfc_gym
 import scenarios
-from agents.allocation import allocate, yaw_balance
+from agents.allocation import FeedbackDelayMonitor, allocate, yaw_balance
+from agents.cas import attitude_trig
 from nnfc_gym.bench import registry
 from scenarios import Failure, Range
 from scenarios.families import OVER_G_G
@@ -85,5 +88,45 @@ def test_stabilator_hard_over_in_a_high_g_turn_releases_the_roll_reference():
     (``failed_stab_release_roll``) the first 18.6 s stay inside the g limits. About 4 s."""
     failure = Failure("left_stabilator", "hard_over", None, 0.484, limit="high")
     end, lo, hi = _fly(_at("high-g-turn", 0.7294, 14736.3, 98.15, failure, duration_s=18.6))
+    assert end == "time_limit"
+    assert OVER_G_G[0] < lo and hi < OVER_G_G[1]
+
+
+def _pitching(delay_s: float = 0.0, bias_deg_s: float = 0.0, seconds: float = 6.0):
+    """The monitor on a 1.3 Hz pitch oscillation (theta +-3 deg, wings level) whose measured q
+    lags by ``delay_s`` and carries ``bias_deg_s``."""
+    dt = 0.0058
+    mon = FeedbackDelayMonitor(dt)
+    w_rad_s, amp = 8.0, math.radians(3.0)
+    for k in range(round(seconds / dt)):
+        t = k * dt
+        theta = amp * math.sin(w_rad_s * t)
+        q = amp * w_rad_s * math.cos(w_rad_s * (t - delay_s)) + math.radians(bias_deg_s)
+        mon.update((0.0, theta, 0.0), (0.0, q, 0.0), (0.0, q, 0.0), attitude_trig(0.0, theta))
+    return mon
+
+
+def test_delay_monitor_flags_a_delayed_pitch_rate_and_estimates_it():
+    mon = _pitching(delay_s=0.12)
+    assert mon.flagged == (False, True, False)
+    assert 0.08 < mon.delays_s[1] < 0.14
+    assert mon.detected_step[1] * mon.dt_s < 1.5  # s from the start
+
+
+@pytest.mark.parametrize("bias_deg_s", [0.0, 5.0])
+def test_delay_monitor_is_quiet_on_consistent_or_biased_rates(bias_deg_s):
+    mon = _pitching(bias_deg_s=bias_deg_s)
+    assert mon.flagged == (False, False, False)
+    assert max(abs(e) for e in mon.estimates_s()) < 0.02
+
+
+def test_delayed_pitch_rate_in_a_wind_up_turn_is_predicted_through():
+    """failure-campaign sample 18: q reaches the agent 0.123 s late from 3.25 s of the wind-up
+    turn (Mach 0.66, 9,438 ft). The 8.8 rad/s attitude loops lose about 60 deg of phase: a
+    +-20 deg/s pitch limit cycle and 9.2 g. The delay monitor flags q about 1.2 s after the onset
+    (estimate 0.10 s) and the Smith predictor (``FLConfig.delay_monitor``) holds the turn inside
+    -3.0 / +7.5 g. About 4 s of flight."""
+    failure = Failure(None, "sensor_delay", 0.1231, 3.248, signal="q_deg_s")
+    end, lo, hi = _fly(_at("wind-up-turn", 0.6597, 9437.6, 99.52, failure))
     assert end == "time_limit"
     assert OVER_G_G[0] < lo and hi < OVER_G_G[1]
