@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from nnfc_gym.twin.jit import njit
+
 OMEGA_EARTH_RAD_S = 7.292115e-5
 """Earth rotation rate (rad/s), JSBSim's default."""
 GM_FT3_S2 = 14.0764417572e15
@@ -81,16 +83,21 @@ def eci_to_ecef(r_i_ft: np.ndarray, epa_rad: np.ndarray) -> np.ndarray:
     return np.stack([c * x + s * y, c * y - s * x, z])
 
 
-def geodetic(ecef_ft: np.ndarray) -> dict[str, np.ndarray]:
-    """Derived location quantities of ECEF positions (3, N), as ``FGLocation`` computes them:
-    ``radius_ft``, ``sin_lat_gc``/``cos_lat_gc`` (geocentric latitude), ``geod_alt_ft``,
-    ``sin_lat``/``cos_lat`` (geodetic), ``sin_lon``/``cos_lon``. The angles themselves
-    (arctangents, the costliest part) are left to :func:`lat_lon_deg`."""
-    x, y, z = ecef_ft
+LOC_FIELDS = ("radius_ft", "sin_lat_gc", "cos_lat_gc", "geod_alt_ft", "sin_lat", "cos_lat",
+              "sin_lon", "cos_lon")  # fmt: skip
+"""The quantities of :func:`geodetic1`, in its order."""
+
+
+@njit
+def geodetic1(x, y, z):
+    """Derived location quantities of one ECEF position (ft), as ``FGLocation`` computes
+    them, in the order of :data:`LOC_FIELDS`: radius (ft), sine and cosine of the geocentric
+    latitude, geodetic altitude (ft), sine and cosine of the geodetic latitude (Fukushima's
+    one Halley iteration), sine and cosine of the longitude. The angles themselves (the
+    costliest part) are left to :func:`lat_lon_deg`."""
     radius = np.sqrt(x * x + y * y + z * z)
     rxy = np.sqrt(x * x + y * y)
-    sin_lon, cos_lon = y / rxy, x / rxy
-    s0 = np.abs(z)
+    s0 = abs(z)
     zc = _EC * s0
     c0 = _EC * rxy
     c02, s02 = c0 * c0, s0 * s0
@@ -103,18 +110,27 @@ def geodetic(ecef_ft: np.ndarray) -> dict[str, np.ndarray]:
     b0 = 1.5 * cs0c0 * ((rxy * s0 - zc * c0) * a0 - cs0c0)
     s1 = s1 * a03 - b0 * s0
     cc = _EC * (c1 * a03 - b0 * c0)
-    sgn = np.where(z >= 0.0, 1.0, -1.0)  # JSBSim's sign(): +1 at 0
+    sgn = 1.0 if z >= 0.0 else -1.0  # JSBSim's sign(): +1 at 0
     norm = np.sqrt(s1 * s1 + cc * cc)
-    return {
-        "radius_ft": radius,
-        "sin_lat_gc": z / radius,
-        "cos_lat_gc": rxy / radius,
-        "geod_alt_ft": (rxy * cc + s0 * s1 - A_FT * np.sqrt(_EC2 * s1 * s1 + cc * cc)) / norm,
-        "sin_lat": sgn * s1 / norm,
-        "cos_lat": cc / norm,
-        "sin_lon": sin_lon,
-        "cos_lon": cos_lon,
-    }
+    alt = (rxy * cc + s0 * s1 - A_FT * np.sqrt(_EC2 * s1 * s1 + cc * cc)) / norm
+    return (radius, z / radius, rxy / radius, alt, sgn * s1 / norm, cc / norm, y / rxy,
+            x / rxy)  # fmt: skip
+
+
+@njit
+def _geodetic_rows(ecef_ft):
+    out = np.empty((8, ecef_ft.shape[1]))
+    for a in range(ecef_ft.shape[1]):
+        g = geodetic1(ecef_ft[0, a], ecef_ft[1, a], ecef_ft[2, a])
+        for k in range(8):
+            out[k, a] = g[k]
+    return out
+
+
+def geodetic(ecef_ft: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`geodetic1` of ECEF positions (3, N): a dict of :data:`LOC_FIELDS` arrays."""
+    rows = _geodetic_rows(np.asarray(ecef_ft, dtype=float))
+    return dict(zip(LOC_FIELDS, rows, strict=True))
 
 
 def tec2l(loc: dict[str, np.ndarray]) -> np.ndarray:
@@ -129,22 +145,18 @@ def tec2l(loc: dict[str, np.ndarray]) -> np.ndarray:
     )
 
 
-def body_from_local(ti2b: np.ndarray, loc: dict[str, np.ndarray]) -> np.ndarray:
-    """Local-to-body transforms ``ti2b @ transpose(ti2l)`` (3, 3, N), with ``ti2l`` the
-    :func:`tec2l` of ``loc`` (:func:`geodetic` of ECI positions: inertial longitude), its
-    zero and repeated entries multiplied out."""
-    sl, cl, so, co = loc["sin_lat"], loc["cos_lat"], loc["sin_lon"], loc["cos_lon"]
-    t0, t1, t2 = ti2b[:, 0], ti2b[:, 1], ti2b[:, 2]
-    a = t0 * co
-    a += t1 * so
-    out = np.empty_like(ti2b)
-    np.multiply(t2, cl, out=out[:, 0])
-    out[:, 0] -= a * sl
-    np.multiply(t1, co, out=out[:, 1])
-    out[:, 1] -= t0 * so
-    np.multiply(a, -cl, out=out[:, 2])
-    out[:, 2] -= t2 * sl
-    return out
+@njit
+def body_from_local1(t, sl, cl, so, co):
+    """The local-to-body transform ``ti2b @ transpose(ti2l)`` (a row-major 9-tuple) of one
+    ECI-to-body transform ``t`` (row-major 9-tuple), with ``ti2l`` the :func:`tec2l` at
+    geodetic latitude and inertial longitude sines and cosines, its zero and repeated entries
+    multiplied out."""
+    a0 = t[0] * co + t[1] * so
+    a1 = t[3] * co + t[4] * so
+    a2 = t[6] * co + t[7] * so
+    return (t[2] * cl - a0 * sl, t[1] * co - t[0] * so, -a0 * cl - t[2] * sl,
+            t[5] * cl - a1 * sl, t[4] * co - t[3] * so, -a1 * cl - t[5] * sl,
+            t[8] * cl - a2 * sl, t[7] * co - t[6] * so, -a2 * cl - t[8] * sl)  # fmt: skip
 
 
 def lat_lon_deg(ecef_ft: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -155,16 +167,18 @@ def lat_lon_deg(ecef_ft: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.degrees(lat), np.degrees(np.arctan2(ecef_ft[1], ecef_ft[0]))
 
 
-def sea_level_radius_ft(cos_lat_gc: np.ndarray) -> np.ndarray:
-    """Ellipsoid radius (ft) at geocentric latitudes (their cosines):
+@njit
+def sea_level_radius_ft(cos_lat_gc):
+    """Ellipsoid radius (ft) at a geocentric latitude (its cosine):
     ``FGLocation::GetSeaLevelRadius``."""
     c = cos_lat_gc
     return A_FT * _EC / np.sqrt(1.0 - _E2 * c * c)
 
 
-def gravity_j2_fps2(ecef_ft: np.ndarray, radius_ft: np.ndarray, sin_lat_gc: np.ndarray):
-    """Gravitational acceleration (ft/s^2, ECEF axes, (3, N)) with J2: ``GetGravityJ2``
-    (geocentric latitude given by its sine)."""
+@njit
+def gravity_j2_fps2(x, y, z, radius_ft, sin_lat_gc):
+    """Gravitational acceleration (ft/s^2, ECEF axes, a 3-tuple) with J2 at one position (ft):
+    ``GetGravityJ2`` (geocentric latitude given by its sine)."""
     s = sin_lat_gc
     adivr = A_FT / radius_ft
     pre = 1.5 * J2 * adivr * adivr
@@ -172,29 +186,30 @@ def gravity_j2_fps2(ecef_ft: np.ndarray, radius_ft: np.ndarray, sin_lat_gc: np.n
     zz = 3.0 - 5.0 * (s * s)
     gm_r2 = GM_FT3_S2 / (radius_ft * radius_ft)
     k = -gm_r2 / radius_ft
-    return np.stack(
-        [
-            k * ((1.0 + pre * xy) * ecef_ft[0]),
-            k * ((1.0 + pre * xy) * ecef_ft[1]),
-            k * ((1.0 + pre * zz) * ecef_ft[2]),
-        ]
-    )
+    return k * ((1.0 + pre * xy) * x), k * ((1.0 + pre * xy) * y), k * ((1.0 + pre * zz) * z)
 
 
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """The transform of quaternions (4, N) (``FGQuaternion::GetT``): for ``qAttitudeECI``
-    it is ECI to body."""
-    q0, q1, q2, q3 = q
+@njit
+def quat_to_matrix1(q0, q1, q2, q3):
+    """The transform of one quaternion (``FGQuaternion::GetT``), a row-major 9-tuple: for
+    ``qAttitudeECI`` it is ECI to body."""
     q0q0, q1q1, q2q2, q3q3 = q0 * q0, q1 * q1, q2 * q2, q3 * q3
     q0q1, q0q2, q0q3 = q0 * q1, q0 * q2, q0 * q3
     q1q2, q1q3, q2q3 = q1 * q2, q1 * q3, q2 * q3
-    return np.array(
-        [
-            [q0q0 + q1q1 - q2q2 - q3q3, 2.0 * (q1q2 + q0q3), 2.0 * (q1q3 - q0q2)],
-            [2.0 * (q1q2 - q0q3), q0q0 - q1q1 + q2q2 - q3q3, 2.0 * (q2q3 + q0q1)],
-            [2.0 * (q1q3 + q0q2), 2.0 * (q2q3 - q0q1), q0q0 - q1q1 - q2q2 + q3q3],
-        ]
-    )
+    return (q0q0 + q1q1 - q2q2 - q3q3, 2.0 * (q1q2 + q0q3), 2.0 * (q1q3 - q0q2),
+            2.0 * (q1q2 - q0q3), q0q0 - q1q1 + q2q2 - q3q3, 2.0 * (q2q3 + q0q1),
+            2.0 * (q1q3 + q0q2), 2.0 * (q2q3 - q0q1), q0q0 - q1q1 - q2q2 + q3q3)  # fmt: skip
+
+
+@njit
+def quat_to_matrix(q):
+    """:func:`quat_to_matrix1` of quaternions (4, N): transforms (3, 3, N)."""
+    out = np.empty((3, 3, q.shape[1]))
+    for a in range(q.shape[1]):
+        t = quat_to_matrix1(q[0, a], q[1, a], q[2, a], q[3, a])
+        for k in range(9):
+            out[k // 3, k % 3, a] = t[k]
+    return out
 
 
 def matrix_to_quat(m: np.ndarray) -> np.ndarray:
@@ -227,21 +242,18 @@ def matrix_to_quat(m: np.ndarray) -> np.ndarray:
     return q
 
 
-def euler_from_matrix(m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(phi, theta, psi) rad of local-to-body transforms: ``FGMatrix33::GetEuler`` (psi in
-    [0, 2 pi); the gimbal-lock branch is JSBSim's)."""
-    d6 = m[0, 2]
-    lock = np.abs(d6) >= 1.0
-    sin_theta = np.minimum(np.maximum(-d6, -1.0), 1.0)  # np.clip, without its wrapper
-    theta = np.arcsin(sin_theta)
-    phi = np.arctan2(m[1, 2], m[2, 2])
-    psi = np.arctan2(m[0, 1], m[0, 0])
-    psi += np.where(psi < 0.0, 2.0 * np.pi, 0.0)
-    if lock.any():  # rare: the branch only where it is taken
-        theta = np.where(lock, np.where(d6 <= -1.0, 0.5 * np.pi, -0.5 * np.pi), theta)
-        phi = np.where(lock, np.arctan2(-m[2, 1], m[1, 1]), phi)
-        psi = np.where(lock, 0.0, psi)
-    return phi, theta, psi
+@njit
+def euler_from_matrix1(m):
+    """(phi, theta, psi) rad of one local-to-body transform (row-major 9-tuple):
+    ``FGMatrix33::GetEuler`` (psi in [0, 2 pi); the gimbal-lock branch is JSBSim's)."""
+    d6 = m[2]
+    if abs(d6) >= 1.0:
+        theta = 0.5 * np.pi if d6 <= -1.0 else -0.5 * np.pi
+        return np.arctan2(-m[7], m[4]), theta, 0.0
+    psi = np.arctan2(m[1], m[0])
+    if psi < 0.0:
+        psi += 2.0 * np.pi
+    return np.arctan2(m[5], m[8]), np.arcsin(-d6), psi
 
 
 def euler_to_quat(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray) -> np.ndarray:
@@ -259,24 +271,34 @@ def euler_to_quat(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray) -> np.nda
     return normalize_quat(q)
 
 
-def normalize_quat(q: np.ndarray) -> np.ndarray:
-    """``FGQuaternion::Normalize`` on (4, N): unchanged where the norm is within 1e-10 of 1."""
-    norm = np.sqrt((q * q).sum(axis=0))
-    scale = np.where((norm == 0.0) | (np.abs(norm - 1.0) < 1e-10), 1.0, 1.0 / norm)
-    return q * scale
+@njit
+def normalize_quat1(q0, q1, q2, q3):
+    """``FGQuaternion::Normalize`` of one quaternion: unchanged where the norm is within
+    1e-10 of 1 (or 0)."""
+    norm = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    if norm == 0.0 or abs(norm - 1.0) < 1e-10:
+        return q0, q1, q2, q3
+    s = 1.0 / norm
+    return q0 * s, q1 * s, q2 * s, q3 * s
 
 
-def quat_dot(q: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """Quaternion derivative (4, N) at body rates ``w`` (3, N): ``FGQuaternion::GetQDot``."""
-    p, qq, r = w
-    return np.stack(
-        [
-            -0.5 * (q[1] * p + q[2] * qq + q[3] * r),
-            0.5 * (q[0] * p - q[3] * qq + q[2] * r),
-            0.5 * (q[3] * p + q[0] * qq - q[1] * r),
-            0.5 * (-q[2] * p + q[1] * qq + q[0] * r),
-        ]
-    )
+@njit
+def normalize_quat(q):
+    """:func:`normalize_quat1` of quaternions (4, N), a new array."""
+    out = np.empty((4, q.shape[1]))
+    for a in range(q.shape[1]):
+        out[0, a], out[1, a], out[2, a], out[3, a] = normalize_quat1(
+            q[0, a], q[1, a], q[2, a], q[3, a]
+        )
+    return out
+
+
+@njit
+def quat_dot1(q0, q1, q2, q3, p, qq, r):
+    """Quaternion derivative (a 4-tuple) at body rates ``p, qq, r`` (rad/s):
+    ``FGQuaternion::GetQDot``."""
+    return (-0.5 * (q1 * p + q2 * qq + q3 * r), 0.5 * (q0 * p - q3 * qq + q2 * r),
+            0.5 * (q3 * p + q0 * qq - q1 * r), 0.5 * (-q2 * p + q1 * qq + q0 * r))  # fmt: skip
 
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -26,12 +26,13 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from math import gcd
 
 import numpy as np
 
 from nnfc_gym.plant.xmlfunc import parse_table
+from nnfc_gym.twin.jit import njit
 
 Monomial = tuple[float, tuple[str, ...], tuple[object, ...]]
 """(coefficient, signal names, tables) of one product term."""
@@ -98,6 +99,10 @@ def _factor_common_signals(monos: list[tuple[int, Monomial]], n_outputs: int):
     return out, common
 
 
+def _grid_key(var: str, x: np.ndarray) -> tuple[str, tuple[float, ...]]:
+    return var, tuple(float(v) for v in x)
+
+
 @dataclass(frozen=True)
 class UniformGrid:
     """Breakpoints ``x`` of one table variable, located by a uniform lookup.
@@ -131,7 +136,7 @@ class UniformGrid:
                     edges = (ints // g).astype(np.int64)
                     cells = np.searchsorted(edges, np.arange(n_cells), side="right") - 1
                     step = g / 10**digits
-                    return cls(var, x, step, cells.astype(np.intp), 1.0 / np.diff(x))
+                    return cls(var, x, step, cells.astype(np.int64), 1.0 / np.diff(x))
         return cls(var, x, 0.0, None, 1.0 / np.diff(x))
 
     @property
@@ -140,35 +145,106 @@ class UniformGrid:
         return self.cell_interval is not None
 
     def locate(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(interval index, fraction through it) of a batch, clamped at the ends."""
-        x = self.x
-        vc = np.minimum(np.maximum(v, x[0]), x[-1])  # np.clip without its Python wrapper
-        if self.cell_interval is None:
-            i = np.searchsorted(x, vc, side="right") - 1
-            np.minimum(np.maximum(i, 0, out=i), len(x) - 2, out=i)  # np.clip, unwrapped
-        else:
-            k = ((vc - x[0]) * (1.0 / self.step)).astype(np.intp)
-            np.minimum(k, len(self.cell_interval) - 1, out=k)
-            i = self.cell_interval.take(k, mode="clip")
-        # mode="clip": the indices are in range by construction, and take's default mode
-        # ("raise") buffers its output (measured: gathers twice as slow)
-        return i, (vc - x.take(i, mode="clip")) * self.inv_dx.take(i, mode="clip")
+        """(interval index, fraction through it) of a batch, clamped at the ends
+        (:func:`locate_one` per value)."""
+        v = np.ascontiguousarray(v, dtype=float)
+        cells = self.cell_interval if self.uniform else np.zeros(1, dtype=np.int64)
+        return _locate_batch(v, self.x, self.inv_dx, self.step, cells)
 
 
-def _contiguous(arrays) -> tuple[np.ndarray, ...]:
-    return tuple(np.ascontiguousarray(a) for a in arrays)
+@njit
+def locate_one(v, g, grid_x, grid_n, grid_inv_dx, grid_step, grid_cells, grid_ncells):
+    """(interval, fraction) of one value on the breakpoints ``grid_x[g, :grid_n[g]]``,
+    clamped at the ends as ``FGTable``: a uniform lookup when ``grid_step[g]`` > 0 (cell
+    ``k`` of ``grid_cells[g]`` is the interval holding it), a binary search otherwise. NaN
+    gives interval 0 and a NaN fraction."""
+    n = grid_n[g]
+    x0, x1 = grid_x[g, 0], grid_x[g, n - 1]
+    vc = v
+    if vc < x0:
+        vc = x0
+    elif vc > x1:
+        vc = x1
+    step = grid_step[g]
+    if step > 0.0:
+        t = (vc - x0) * (1.0 / step)
+        k = int(t) if t >= 0.0 else 0  # NaN: cell 0
+        if k > grid_ncells[g] - 1:
+            k = grid_ncells[g] - 1
+        i = grid_cells[g, k]
+    else:  # searchsorted(x, vc, side="right") - 1, clipped to [0, n - 2]
+        lo, hi = 0, n
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if grid_x[g, mid] <= vc:
+                lo = mid + 1
+            else:
+                hi = mid
+        i = min(max(lo - 1, 0), n - 2)
+    return i, (vc - grid_x[g, i]) * grid_inv_dx[g, i]
 
 
-def _grid_key(var: str, x: np.ndarray) -> tuple[str, tuple[float, ...]]:
-    return var, tuple(float(v) for v in x)
+@njit
+def _locate_batch(v, x, inv_dx, step, cells):
+    i = np.empty(v.shape[0], dtype=np.int64)
+    fr = np.empty(v.shape[0])
+    gx, gn, gd = x.reshape(1, -1), np.array([x.shape[0]]), inv_dx.reshape(1, -1)
+    gs, gc, gnc = np.array([step]), cells.reshape(1, -1), np.array([cells.shape[0]])
+    for a in range(v.shape[0]):
+        i[a], fr[a] = locate_one(v[a], 0, gx, gn, gd, gs, gc, gnc)
+    return i, fr
+
+
+@dataclass(frozen=True)
+class KernelData:
+    """A :class:`FusedFunctions` compiled to arrays for :func:`evaluate_kernel`.
+
+    Grids ``g``: ``grid_input[g]`` (row of the inputs), breakpoints ``grid_x[g, :grid_n[g]]``,
+    ``grid_inv_dx``, ``grid_step`` (0: binary search), ``grid_cells[g, :grid_ncells[g]]``.
+    Table groups ``b`` (the tables on one grid or one pair of grids, columns
+    ``group_col0[b]`` on of the column vector, after the signals): row grid ``group_row``,
+    column grid ``group_colgrid`` (-1: one variable), ``group_size`` tables, ``group_cells``
+    cells per row; from ``group_offset[b]`` in ``coefficients`` each cell holds its tables'
+    interpolation coefficients side by side (1-D: d0, d1 - d0; 2-D: d00, dr, dc, drc), so one
+    aircraft reads one contiguous run per group. Monomials ``m``: ``mono_coef``,
+    ``mono_output``, columns ``mono_cols[m, :mono_width[m]]``. Output ``k`` is then multiplied
+    by the columns ``common_cols[common_ptr[k]:common_ptr[k+1]]``."""
+
+    n_signals: int
+    grid_input: np.ndarray
+    grid_x: np.ndarray
+    grid_n: np.ndarray
+    grid_inv_dx: np.ndarray
+    grid_step: np.ndarray
+    grid_cells: np.ndarray
+    grid_ncells: np.ndarray
+    group_row: np.ndarray
+    group_colgrid: np.ndarray
+    group_size: np.ndarray
+    group_cells: np.ndarray
+    group_offset: np.ndarray
+    group_col0: np.ndarray
+    coefficients: np.ndarray
+    mono_coef: np.ndarray
+    mono_output: np.ndarray
+    mono_width: np.ndarray
+    mono_cols: np.ndarray
+    common_ptr: np.ndarray
+    common_cols: np.ndarray
+
+    def arrays(self) -> tuple:
+        """The fields in order, as :func:`evaluate_kernel` takes them after ``inputs``."""
+        return tuple(getattr(self, f.name) for f in fields(self))
 
 
 class FusedFunctions:
     """A set of named outputs, each a sum of JSBSim functions, evaluated as one kernel.
 
     ``outputs`` maps an output name to the function-body elements summed into it. Inputs
-    to :meth:`evaluate` are a mapping from each name in :attr:`signals` to a batch array
-    (shape ``(N,)``); the result is ``(len(outputs), N)`` in the order of ``outputs``."""
+    to :meth:`evaluate` are a mapping from each name in :attr:`inputs` to a batch array
+    (shape ``(N,)``); the result is ``(len(outputs), N)`` in the order of ``outputs``.
+    :attr:`data` is the compiled form (:class:`KernelData`) for :func:`evaluate_kernel`, whose
+    ``inputs`` rows are in the order of :attr:`inputs`."""
 
     def __init__(
         self,
@@ -183,136 +259,183 @@ class FusedFunctions:
         for k, name in enumerate(self.output_names):
             for body in outputs[name]:
                 monos.extend((k, m) for m in expand(body, constants, inline))
-        monos, self._common = _factor_common_signals(monos, len(self.output_names))
+        monos, common = _factor_common_signals(monos, len(self.output_names))
         self.n_monomials = len(monos)
-        self._compile(monos)
-        self._common_rows = [(k, [self.signals.index(c) for c in cs])
-                             for k, cs in enumerate(self._common) if cs]  # fmt: skip
+        self.data = self._compile(monos, common)
 
-    # ------------------------------------------------------------------------------ compile
-    def _compile(self, monos: list[tuple[int, Monomial]]) -> None:
-        signals: dict[str, int] = {c: i for i, c in enumerate(dict.fromkeys(
-            c for cs in self._common for c in cs))}  # fmt: skip
+    def _compile(self, monos: list[tuple[int, Monomial]], common) -> KernelData:
+        signals: dict[str, int] = {}
+        for c in (c for cs in common for c in cs):
+            signals.setdefault(c, len(signals))
         grids: dict[tuple, UniformGrid] = {}
-        groups: dict[tuple, list] = {}  # (row grid key, col grid key or None) -> tables
-        table_slot: dict[int, tuple[tuple, int]] = {}
-        for _, (_, sigs, tables) in monos:
+        groups: dict[tuple, dict[int, object]] = {}  # (row key, col key or None) -> tables
+        for _, (_, sigs, tabs) in monos:
             for s in sigs:
                 signals.setdefault(s, len(signals))
-            for t in tables:
-                rk = _grid_key(t.row_var, t.rows)
-                if grids.get(rk) is None:
-                    grids[rk] = UniformGrid.build(t.row_var, t.rows)
-                ck = None
-                if t.col_var is not None:
-                    ck = _grid_key(t.col_var, t.cols)
-                    if grids.get(ck) is None:
-                        grids[ck] = UniformGrid.build(t.col_var, t.cols)
-                key = (rk, ck)
-                lst = groups.setdefault(key, [])
-                if id(t) not in table_slot:
-                    table_slot[id(t)] = (key, len(lst))
-                    lst.append(t)
+            for t in tabs:
+                keys = [None if v is None else _grid_key(v, x)
+                        for v, x in ((t.row_var, t.rows), (t.col_var, t.cols))]  # fmt: skip
+                for key, var, x in zip(keys, (t.row_var, t.col_var), (t.rows, t.cols),
+                                       strict=True):  # fmt: skip
+                    if key is not None and key not in grids:
+                        grids[key] = UniformGrid.build(var, x)
+                groups.setdefault(tuple(keys), {})[id(t)] = t
         self.signals = tuple(signals)
-        self._grid_keys = tuple(grids)
-        self._grids = tuple(grids[k] for k in self._grid_keys)
-        gindex = {k: i for i, k in enumerate(self._grid_keys)}
-        self._groups = []  # (row grid, col grid or -1, per-cell coefficients, cells per row)
-        offset = len(self.signals)
-        group_offset = {}
-        for key, tables in groups.items():
-            rk, ck = key
-            if ck is None:
-                d = np.stack([t.data for t in tables])  # (K, n)
-                coeffs = (d[:, :-1], d[:, 1:] - d[:, :-1])
-                self._groups.append((gindex[rk], -1, _contiguous(coeffs), 0))
-            else:
-                d = np.stack([t.data for t in tables])  # (K, nr, nc)
-                d00, d01, d10, d11 = d[:, :-1, :-1], d[:, :-1, 1:], d[:, 1:, :-1], d[:, 1:, 1:]
-                coeffs = (d00, d10 - d00, d01 - d00, d11 - d10 - d01 + d00)
-                ncell = d.shape[2] - 1
-                coeffs = tuple(c.reshape(len(tables), -1) for c in coeffs)
-                self._groups.append((gindex[rk], gindex[ck], _contiguous(coeffs), ncell))
-            group_offset[key] = offset
-            offset += len(tables)
-        self.n_columns = offset + 1  # last row: ones
-        self._widest_group = max((len(c[0]) for _, _, c, _ in self._groups), default=0)
-        ones = offset
-        # widest monomials first: row r of the product need only run over the first
-        # _row_counts[r] monomials (the rest are padded with the ones row)
-        monos = sorted(monos, key=lambda m: -(len(m[1][1]) + len(m[1][2])))
-        widths = [len(s) + len(t) for _, (_, s, t) in monos]
-        width = max(widths, default=1) or 1
-        self._row_counts = [len(monos)] + [sum(w > r for w in widths) for r in range(1, width)]
-        idx = np.full((width, len(monos)), ones, dtype=np.intp)
-        coef = np.empty(len(monos))
-        out_of = np.empty(len(monos), dtype=np.intp)
-        for m, (k, (c, sigs, tables)) in enumerate(monos):
-            cols = [signals[s] for s in sigs]
-            for t in tables:
-                key, slot = table_slot[id(t)]
-                cols.append(group_offset[key] + slot)
-            idx[: len(cols), m] = cols
-            coef[m] = c
-            out_of[m] = k
-        self._factor_rows = idx
-        self._sum = np.zeros((len(self.output_names), len(monos)))
-        self._sum[out_of, np.arange(len(monos))] = coef
-        self._single = None  # one monomial of one column per output: a row read, no product
-        if width == 1 and np.array_equal(np.sort(out_of), np.arange(len(self.output_names))):
-            order = np.argsort(out_of)
-            self._single = (idx[0][order], coef[order][:, None])
-
-    # ----------------------------------------------------------------------------- evaluate
-    def columns(self, inputs: Mapping[str, np.ndarray], n: int) -> np.ndarray:
-        """The ``(n_columns, N)`` array of signals, interpolated tables and ones."""
-        v = np.empty((self.n_columns, n))
-        for i, s in enumerate(self.signals):
-            v[i] = inputs[s]
-        located = [g.locate(np.asarray(inputs[g.var], dtype=float)) for g in self._grids]
-        row = len(self.signals)
-        tmp = np.empty((self._widest_group, n))
-        for gr, gc, coeffs, nc in self._groups:
-            i, fr = located[gr]
-            k = len(coeffs[0])
-            out, t = v[row : row + k], tmp[:k]
-            if gc < 0:  # d0 + fr (d1 - d0), per interval
-                coeffs[0].take(i, axis=1, out=out, mode="clip")
-                coeffs[1].take(i, axis=1, out=t, mode="clip")
-                t *= fr
-                out += t
-            else:  # bilinear: d00 + fr dr + fc dc + fr fc drc, per cell
-                j, fc = located[gc]
-                cell = i * nc + j
-                coeffs[0].take(cell, axis=1, out=out, mode="clip")
-                for c, w in zip(coeffs[1:], (fr, fc, fr * fc), strict=True):
-                    c.take(cell, axis=1, out=t, mode="clip")
-                    t *= w
-                    out += t
-            row += k
-        v[row] = 1.0
-        return v
+        self._grids = tuple(grids.values())
+        names = dict(signals)
+        for g in self._grids:
+            names.setdefault(g.var, len(names))
+        self.inputs = tuple(names)
+        n_sig = len(self.signals)
+        column = {}  # id(table) -> column
+        for tabs in groups.values():
+            for tid in tabs:
+                column[tid] = n_sig + len(column)
+        width = max((len(s) + len(t) for _, (_, s, t) in monos), default=1) or 1
+        cols = np.full((len(monos), width), n_sig + len(column), dtype=np.int64)  # ones
+        for m, (_, (_, sigs, tabs)) in enumerate(monos):
+            row = [signals[s] for s in sigs] + [column[id(t)] for t in tabs]
+            cols[m, : len(row)] = row
+        common_cols = [signals[c] for cs in common for c in cs]
+        common_ptr = np.cumsum([0] + [len(cs) for cs in common])
+        return KernelData(
+            n_sig, *_grid_arrays(self._grids, self.inputs),
+            *_group_arrays(groups, {k: i for i, k in enumerate(grids)}, n_sig),
+            np.array([c for _, (c, _, _) in monos], dtype=float),
+            np.array([k for k, _ in monos], dtype=np.int64),
+            np.array([len(s) + len(t) for _, (_, s, t) in monos], dtype=np.int64),
+            cols, common_ptr.astype(np.int64), np.array(common_cols, dtype=np.int64),
+        )  # fmt: skip
 
     def evaluate(self, inputs: Mapping[str, np.ndarray], n: int) -> np.ndarray:
         """The outputs ``(len(output_names), N)`` at a batch of ``n`` inputs."""
-        v = self.columns(inputs, n)
-        if self._single is not None:
-            rows, coef = self._single
-            out = v.take(rows, axis=0, mode="clip")
-            out *= coef
-        else:
-            out = self._sum @ self._products(v)
-        for k, rows in self._common_rows:  # the factors every monomial of output k shares
-            for r in rows:
-                out[k] *= v[r]
+        x = np.empty((len(self.inputs), n))
+        for i, s in enumerate(self.inputs):
+            x[i] = inputs[s]
+        out = np.empty((len(self.output_names), n))
+        evaluate_kernel(x, out, *self.data.arrays())
         return out
 
-    def _products(self, v: np.ndarray) -> np.ndarray:
-        """The monomials' products of columns ``v`` (``(n_monomials, N)``, no coefficients)."""
-        rows = self._factor_rows
-        prod = v.take(rows[0], axis=0, mode="clip")
-        tmp = np.empty_like(prod)
-        for r, c in zip(rows[1:], self._row_counts[1:], strict=True):
-            v.take(r[:c], axis=0, out=tmp[:c], mode="clip")
-            prod[:c] *= tmp[:c]
-        return prod
+
+def _grid_arrays(grids: Sequence[UniformGrid], inputs: Sequence[str]) -> tuple:
+    """The grid fields of :class:`KernelData` (breakpoints padded to the longest grid)."""
+    nx = max((len(g.x) for g in grids), default=2)
+    nc = max((len(g.cell_interval) for g in grids if g.uniform), default=1)
+    x = np.zeros((len(grids), nx))
+    inv_dx = np.zeros((len(grids), nx - 1))
+    cells = np.zeros((len(grids), nc), dtype=np.int64)
+    for k, g in enumerate(grids):
+        x[k, : len(g.x)] = g.x
+        inv_dx[k, : len(g.x) - 1] = g.inv_dx
+        if g.uniform:
+            cells[k, : len(g.cell_interval)] = g.cell_interval
+    i64 = np.int64
+    return (
+        np.array([inputs.index(g.var) for g in grids], dtype=i64), x,
+        np.array([len(g.x) for g in grids], dtype=i64), inv_dx,
+        np.array([g.step for g in grids], dtype=float), cells,
+        np.array([len(g.cell_interval) if g.uniform else 1 for g in grids], dtype=i64),
+    )  # fmt: skip
+
+
+def _group_arrays(groups: Mapping[tuple, Mapping], gindex: Mapping[tuple, int], col0: int):
+    """The group fields of :class:`KernelData`: per-cell interpolation coefficients of a
+    group's tables, side by side."""
+    rows, cgrids, sizes, ncells, offsets, firsts, blocks = [], [], [], [], [], [], []
+    offset = 0
+    for (rk, ck), tabs in groups.items():
+        d = np.stack([np.asarray(t.data, dtype=float) for t in tabs.values()])  # (K, ...)
+        if ck is None:
+            coef = [d[:, :-1], d[:, 1:] - d[:, :-1]]  # (K, intervals) each
+            ncells.append(0)
+        else:
+            d00, d01, d10, d11 = d[:, :-1, :-1], d[:, :-1, 1:], d[:, 1:, :-1], d[:, 1:, 1:]
+            coef = [c.reshape(len(tabs), -1) for c in (d00, d10 - d00, d01 - d00,
+                                                       d11 - d10 - d01 + d00)]  # fmt: skip
+            ncells.append(d.shape[2] - 1)
+        block = np.stack(coef, axis=-1).transpose(1, 0, 2)  # (cells, K, coefficients)
+        rows.append(gindex[rk])
+        cgrids.append(-1 if ck is None else gindex[ck])
+        sizes.append(len(tabs))
+        offsets.append(offset)
+        firsts.append(col0)
+        blocks.append(block.ravel())
+        offset += block.size
+        col0 += len(tabs)
+    i64 = np.int64
+    flat = np.concatenate(blocks) if blocks else np.zeros(0)
+    return (*(np.array(a, dtype=i64) for a in (rows, cgrids, sizes, ncells, offsets, firsts)),
+            flat)  # fmt: skip
+
+
+@njit
+def evaluate_kernel(
+    inputs,
+    out,
+    n_signals,
+    grid_input,
+    grid_x,
+    grid_n,
+    grid_inv_dx,
+    grid_step,
+    grid_cells,
+    grid_ncells,
+    group_row,
+    group_colgrid,
+    group_size,
+    group_cells,
+    group_offset,
+    group_col0,
+    coefficients,
+    mono_coef,
+    mono_output,
+    mono_width,
+    mono_cols,
+    common_ptr,
+    common_cols,
+):
+    """The outputs ``out`` ``(n_outputs, N)`` of a :class:`KernelData` at ``inputs``
+    ``(n_inputs, N)``, aircraft by aircraft: locate every grid once, interpolate every
+    group's tables (linear or bilinear, per-cell coefficients), sum the monomials, multiply
+    each output by its common factors."""  # fmt: skip
+    n_grids, n_out, ncol = grid_input.shape[0], out.shape[0], mono_cols.max() + 1
+    gi = np.empty(n_grids, dtype=np.int64)
+    gf = np.empty(n_grids)
+    v = np.empty(max(ncol, n_signals))
+    v[ncol - 1] = 1.0  # the ones column pads the narrower monomials
+    acc = np.empty(n_out)
+    for a in range(inputs.shape[1]):
+        for g in range(n_grids):
+            gi[g], gf[g] = locate_one(inputs[grid_input[g], a], g, grid_x, grid_n, grid_inv_dx,
+                                      grid_step, grid_cells, grid_ncells)  # fmt: skip
+        for s in range(n_signals):
+            v[s] = inputs[s, a]
+        for b in range(group_row.shape[0]):
+            i, fr, c, k = gi[group_row[b]], gf[group_row[b]], group_col0[b], group_size[b]
+            if group_colgrid[b] < 0:
+                o = group_offset[b] + 2 * k * i
+                for t in range(k):
+                    v[c + t] = coefficients[o] + fr * coefficients[o + 1]
+                    o += 2
+            else:
+                j, fc = gi[group_colgrid[b]], gf[group_colgrid[b]]
+                o = group_offset[b] + 4 * k * (i * group_cells[b] + j)
+                frc = fr * fc
+                for t in range(k):
+                    v[c + t] = (
+                        coefficients[o]
+                        + fr * coefficients[o + 1]
+                        + fc * coefficients[o + 2]
+                        + frc * coefficients[o + 3]
+                    )
+                    o += 4
+        acc[:] = 0.0
+        for m in range(mono_coef.shape[0]):
+            p = mono_coef[m]
+            for w in range(mono_width[m]):
+                p *= v[mono_cols[m, w]]
+            acc[mono_output[m]] += p
+        for k in range(n_out):
+            for c in range(common_ptr[k], common_ptr[k + 1]):
+                acc[k] *= v[common_cols[c]]
+            out[k, a] = acc[k]

@@ -38,6 +38,7 @@ from nnfc_gym.plant import STATE_FIELDS, SURFACES, F18Model
 from nnfc_gym.plant.atmosphere import standard_atmosphere
 from nnfc_gym.plant.paths import AIRCRAFT_XML, ENGINE_DIR
 from nnfc_gym.twin import earth as E
+from nnfc_gym.twin.jit import njit
 from nnfc_gym.twin.kernel import FusedFunctions, function_body
 from nnfc_gym.twin.systems import ActuatorState, EngineSystem, SurfaceActuators
 from nnfc_gym.twin.turbulence import DrydenTurbulence
@@ -117,13 +118,15 @@ def aircraft_mass_slug(aircraft_xml=AIRCRAFT_XML) -> float:
     return weight / G0_FPS2
 
 
-def aero_loads(kernel: FusedFunctions, model: F18Model, air, eff_deg, axis_scale=None,
-               rp_from_cg_ft=None):
+def aero_loads(
+    kernel: FusedFunctions, model: F18Model, air, eff_deg, axis_scale=None, rp_from_cg_ft=None
+):
     """Aerodynamic force (lbf) and moment about the CG (lbf ft), body axes ``(3, N)``, from
     the fused kernel; the wind-to-body transform and moment transfer of ``FGAerodynamics``
-    (and of :meth:`F18Model.aero`). ``axis_scale`` ``(6, N)`` multiplies the XML's axes
-    (:data:`AXES`) before the transform; ``rp_from_cg_ft`` ``(3, N)`` (body axes, ft) replaces
-    ``model.rp_from_cg_ft``."""
+    (and of :meth:`F18Model.aero`, :func:`wind_to_body`). ``axis_scale`` ``(6, N)``
+    multiplies the XML's axes (:data:`AXES`) before the transform; ``rp_from_cg_ft``
+    ``(3, N)`` (body axes, ft) replaces ``model.rp_from_cg_ft``."""
+    n = len(air.mach)
     s = kernel.evaluate(
         {
             "aero/alpha-deg": air.alpha_deg,
@@ -141,40 +144,97 @@ def aero_loads(kernel: FusedFunctions, model: F18Model, air, eff_deg, axis_scale
             "fcs/rudder-effective-deg": eff_deg[2],
             "fcs/aileron-effective-deg": eff_deg[3],
         },
-        len(air.mach),
+        n,
     )
-    if axis_scale is not None:
-        s *= axis_scale
-    drag, side, lift = s[0], s[1], s[2]
-    ca, sa, cb, sb = air.cos_a, air.sin_a, air.cos_b, air.sin_b
-    f = np.stack(
-        [
-            ca * cb * -drag - ca * sb * side - sa * -lift,
-            sb * -drag + cb * side,
-            sa * cb * -drag - sa * sb * side + ca * -lift,
-        ]
-    )
+    scale = np.ones((6, 1)) if axis_scale is None else np.asarray(axis_scale, dtype=float)
     rp = model.rp_from_cg_ft[:, None] if rp_from_cg_ft is None else rp_from_cg_ft
-    return f, s[3:6] + E.cross(rp, f)
+    trig = np.stack([air.cos_a, air.sin_a, air.cos_b, air.sin_b])
+    return wind_to_body(s, scale, trig, np.asarray(rp, dtype=float))
+
+
+@njit
+def wind_to_body(s, scale, trig, rp):
+    """Body force (lbf) and moment about the CG (lbf ft), ``(3, N)`` each, of the kernel's
+    axes ``s`` (:data:`AXES`, ``(6, N)``) times ``scale`` (``(6, N)`` or ``(6, 1)``), at
+    ``trig`` = (cos alpha, sin alpha, cos beta, sin beta) ``(4, N)``, reference point
+    ``rp`` ``(3, N)`` or ``(3, 1)`` ft from the CG (body axes): ``FGAerodynamics``."""
+    n = s.shape[1]
+    f, m = np.empty((3, n)), np.empty((3, n))
+    for a in range(n):
+        sa_ = a if scale.shape[1] > 1 else 0
+        ra = a if rp.shape[1] > 1 else 0
+        drag, side, lift = (s[0, a] * scale[0, sa_], s[1, a] * scale[1, sa_],
+                            s[2, a] * scale[2, sa_])  # fmt: skip
+        ca, sa, cb, sb = trig[0, a], trig[1, a], trig[2, a], trig[3, a]
+        fx = ca * cb * -drag - ca * sb * side - sa * -lift
+        fy = sb * -drag + cb * side
+        fz = sa * cb * -drag - sa * sb * side + ca * -lift
+        f[0, a], f[1, a], f[2, a] = fx, fy, fz
+        rx, ry, rz = rp[0, ra], rp[1, ra], rp[2, ra]
+        m[0, a] = s[3, a] * scale[3, sa_] + (ry * fz - rz * fy)
+        m[1, a] = s[4, a] * scale[4, sa_] + (rz * fx - rx * fz)
+        m[2, a] = s[5, a] * scale[5, sa_] + (rx * fy - ry * fx)
+    return f, m
+
+
+KIN_ROWS = 9 + 9 + 3 + 3 + 4 + 3 + 3 + 1
+"""Rows of :func:`kinematics_rows` after the :data:`earth.LOC_FIELDS`: ti2b, tl2b (row-major),
+uvw, pqr, qdot, vned, euler, h_sl_ft."""
+
+
+@njit
+def _put(out, row, a, values):
+    """Write a tuple down column ``a`` of ``out`` from ``row``; returns the next row."""
+    for v in values:
+        out[row, a] = v
+        row += 1
+    return row
+
+
+@njit
+def kinematics_rows(r_i, v_i, q, w_i):
+    """:func:`kinematics` per aircraft into one ``(8 + KIN_ROWS, N)`` array (rows: the
+    :data:`earth.LOC_FIELDS`, then as :data:`KIN_ROWS` says)."""
+    w = E.OMEGA_EARTH_RAD_S
+    out = np.empty((8 + KIN_ROWS, r_i.shape[1]))
+    for a in range(r_i.shape[1]):
+        loc = E.geodetic1(r_i[0, a], r_i[1, a], r_i[2, a])
+        t = E.quat_to_matrix1(q[0, a], q[1, a], q[2, a], q[3, a])
+        lb = E.body_from_local1(t, loc[4], loc[5], loc[6], loc[7])
+        # v_i - omega x r_i, into body axes
+        vx, vy, vz = v_i[0, a] + w * r_i[1, a], v_i[1, a] - w * r_i[0, a], v_i[2, a]
+        uvw = (t[0] * vx + t[1] * vy + t[2] * vz, t[3] * vx + t[4] * vy + t[5] * vz,
+               t[6] * vx + t[7] * vy + t[8] * vz)  # fmt: skip
+        p, qq, r = w_i[0, a], w_i[1, a], w_i[2, a]
+        qd = E.quat_dot1(q[0, a], q[1, a], q[2, a], q[3, a], p, qq, r)
+        row = _put(out, 0, a, loc)
+        row = _put(out, row, a, t)
+        row = _put(out, row, a, lb)
+        row = _put(out, row, a, uvw)
+        row = _put(out, row, a, (p - w * t[2], qq - w * t[5], r - w * t[8]))
+        row = _put(out, row, a, qd)
+        for c in range(3):  # vned = tl2b^T uvw
+            out[row, a] = lb[c] * uvw[0] + lb[3 + c] * uvw[1] + lb[6 + c] * uvw[2]
+            row += 1
+        row = _put(out, row, a, E.euler_from_matrix1(lb))
+        out[row, a] = loc[0] - E.sea_level_radius_ft(loc[2])
+    return out
 
 
 def kinematics(r_i, v_i, q, w_i):
     """Frames and Earth-relative motion of an ECI state (``FGPropagate::Run`` after the
-    integration): returns a namespace with ``loc`` (:func:`earth.geodetic` of the ECI
+    integration): returns a namespace with ``loc`` (:func:`earth.geodetic1` of the ECI
     position: latitude, radius and altitude do not depend on the Earth's rotation about z, and
     its longitude is then the inertial one, so :func:`earth.tec2l` of it is ECI to local),
-    ``ti2b``, ``tl2b``, ``uvw`` (ft/s), ``pqr`` (rad/s), ``qdot``, ``vned`` (ft/s), ``euler``
-    (rad), ``h_sl_ft``."""
-    loc = E.geodetic(r_i)
-    ti2b = E.quat_to_matrix(q)
-    tl2b = E.body_from_local(ti2b, loc)
-    uvw = E.mat_vec(ti2b, v_i - E.omega_cross(r_i))
-    pqr = w_i - E.OMEGA_EARTH_RAD_S * ti2b[:, 2]
+    ``ti2b``, ``tl2b`` ``(3, 3, N)``, ``uvw`` (ft/s), ``pqr`` (rad/s), ``qdot``, ``vned``
+    (ft/s), ``euler`` (rad), ``h_sl_ft``."""
+    rows = kinematics_rows(r_i, v_i, q, w_i)
+    n = rows.shape[1]
     return SimpleNamespace(
-        loc=loc, ti2b=ti2b, tl2b=tl2b, uvw=uvw, pqr=pqr,
-        qdot=E.quat_dot(q, w_i), vned=E.mat_vec(E.transpose(tl2b), uvw),
-        euler=E.euler_from_matrix(tl2b),
-        h_sl_ft=loc["radius_ft"] - E.sea_level_radius_ft(loc["cos_lat_gc"]),
+        loc=dict(zip(E.LOC_FIELDS, rows[:8], strict=True)),
+        ti2b=rows[8:17].reshape(3, 3, n), tl2b=rows[17:26].reshape(3, 3, n),
+        uvw=rows[26:29], pqr=rows[29:32], qdot=rows[32:36], vned=rows[36:39],
+        euler=rows[39:42], h_sl_ft=rows[42],
     )  # fmt: skip
 
 
@@ -185,52 +245,98 @@ def air_data(k, uvwdot_prev, wind_body_fps=None, turb_pqr_rad_s=None):
     _, _, rho, a = standard_atmosphere(k.h_sl_ft)
     uvw = k.uvw if wind_body_fps is None else k.uvw - wind_body_fps
     pqr = k.pqr if turb_pqr_rad_s is None else k.pqr - turb_pqr_rad_s
-    u, v, w = uvw
-    muw = u * u + w * w
-    vt2 = muw + v * v
-    vt = np.sqrt(vt2)
-    uw = np.sqrt(muw)
-    alpha = np.arctan2(w, u)
-    beta = np.arctan2(v, uw)
-    adot = (u * uvwdot_prev[2] - w * uvwdot_prev[0]) / muw
-    vn, ve, vd = k.vned
-    inv_uw, inv_vt = 1.0 / uw, 1.0 / vt  # the angles' sines and cosines from the components
+    rows = air_data_rows(uvw, k.vned, uvwdot_prev, rho, a)
     return SimpleNamespace(
-        alpha_deg=alpha * DEG_PER_RAD, beta_deg=beta * DEG_PER_RAD, vt_fps=vt, mach=vt / a,
-        qbar_psf=0.5 * rho * vt2, adot_rad_s=adot, pqr_aero=pqr, inv2v=0.5 * inv_vt,
-        cos_a=u * inv_uw, sin_a=w * inv_uw, cos_b=uw * inv_vt, sin_b=v * inv_vt,
-        gamma_rad=np.arctan2(-vd, np.sqrt(vn * vn + ve * ve)),
+        alpha_deg=rows[0], beta_deg=rows[1], vt_fps=rows[2], mach=rows[3], qbar_psf=rows[4],
+        adot_rad_s=rows[5], pqr_aero=pqr, inv2v=rows[6], cos_a=rows[7], sin_a=rows[8],
+        cos_b=rows[9], sin_b=rows[10], gamma_rad=rows[11],
     )  # fmt: skip
 
 
-def accelerations(k, force_lbf, moment_lbf_ft, mass_slug, j, j_inv, r_i, w_i,
-                  inertia_scale=None):
+@njit
+def air_data_rows(uvw, vned, uvwdot_prev, rho, sound_fps):
+    """:func:`air_data`'s per-aircraft part, ``(12, N)``: alpha_deg, beta_deg, vt_fps, mach,
+    qbar_psf, adot_rad_s, inv2v, cos_a, sin_a, cos_b, sin_b, gamma_rad (the angles' sines
+    and cosines from the velocity components) at air-relative ``uvw`` (ft/s), density
+    (slug/ft^3) and speed of sound (ft/s)."""
+    out = np.empty((12, uvw.shape[1]))
+    for a in range(uvw.shape[1]):
+        u, v, w = uvw[0, a], uvw[1, a], uvw[2, a]
+        muw = u * u + w * w
+        vt2 = muw + v * v
+        vt, uw = np.sqrt(vt2), np.sqrt(muw)
+        inv_uw, inv_vt = 1.0 / uw, 1.0 / vt
+        vn, ve, vd = vned[0, a], vned[1, a], vned[2, a]
+        out[0, a] = np.arctan2(w, u) * DEG_PER_RAD
+        out[1, a] = np.arctan2(v, uw) * DEG_PER_RAD
+        out[2, a] = vt
+        out[3, a] = vt / sound_fps[a]
+        out[4, a] = 0.5 * rho[a] * vt2
+        out[5, a] = (u * uvwdot_prev[2, a] - w * uvwdot_prev[0, a]) / muw
+        out[6, a] = 0.5 * inv_vt
+        out[7, a], out[8, a] = u * inv_uw, w * inv_uw
+        out[9, a], out[10, a] = uw * inv_vt, v * inv_vt
+        out[11, a] = np.arctan2(-vd, np.sqrt(vn * vn + ve * ve))
+    return out
+
+
+def accelerations(k, force_lbf, moment_lbf_ft, mass_slug, j, j_inv, r_i, w_i, inertia_scale=None):
     """``FGAccelerations``: body rate derivatives (inertial ``pqridot`` and Earth-relative
     ``pqrdot``, rad/s^2), Earth-relative body acceleration ``uvwdot`` and inertial
     ``uvwidot`` (ft/s^2), and ``body_accel`` = force / mass (ft/s^2), all ``(3, N)``. J2
     gravity is symmetric about the Earth's axis, so it is evaluated in ECI axes directly.
     ``inertia_scale`` ``(N,)``: the inertia tensor is ``inertia_scale * j`` (so
     ``pqridot = j_inv (M - s w x (j w)) / s``)."""
-    gyro = E.cross(w_i, np.dot(j, w_i))
-    if inertia_scale is not None:
-        gyro *= inertia_scale
-    pqridot = np.dot(j_inv, moment_lbf_ft - gyro)
-    if inertia_scale is not None:
-        pqridot /= inertia_scale
-    omega_b = E.OMEGA_EARTH_RAD_S * k.ti2b[:, 2]
-    pqrdot = pqridot + E.cross(w_i, omega_b)
-    body_accel = force_lbf / mass_slug
-    grav = E.gravity_j2_fps2(r_i, k.loc["radius_ft"], k.loc["sin_lat_gc"])
-    uvwdot = body_accel - E.cross(k.pqr + 2.0 * omega_b, k.uvw)
-    # gravity less the centripetal acceleration omega x (omega x r) = -omega^2 (x, y, 0)
-    w2 = E.OMEGA_EARTH_RAD_S * E.OMEGA_EARTH_RAD_S
-    g_eff = grav.copy()
-    g_eff[:2] += w2 * r_i[:2]
-    uvwdot += E.mat_vec(k.ti2b, g_eff)
-    uvwidot = E.mat_vec(E.transpose(k.ti2b), body_accel)
-    uvwidot += grav
-    return SimpleNamespace(pqridot=pqridot, pqrdot=pqrdot, uvwdot=uvwdot, uvwidot=uvwidot,
-                           body_accel=body_accel)  # fmt: skip
+    n = force_lbf.shape[1]
+    js = np.ones(n) if inertia_scale is None else np.asarray(inertia_scale, dtype=float)
+    rows = acceleration_rows(k.ti2b.reshape(9, n), k.pqr, k.uvw, k.loc["radius_ft"],
+                             k.loc["sin_lat_gc"], force_lbf, moment_lbf_ft, mass_slug,
+                             np.asarray(j, dtype=float), np.asarray(j_inv, dtype=float),
+                             r_i, w_i, js)  # fmt: skip
+    return SimpleNamespace(pqridot=rows[0:3], pqrdot=rows[3:6], uvwdot=rows[6:9],
+                           uvwidot=rows[9:12], body_accel=rows[12:15])  # fmt: skip
+
+
+@njit
+def acceleration_rows(
+    ti2b, pqr, uvw, radius_ft, sin_lat_gc, force, moment, mass, j, j_inv, r_i, w_i, js
+):
+    """:func:`accelerations` per aircraft, ``(15, N)``: pqridot, pqrdot, uvwdot, uvwidot,
+    body_accel (rows of three); ``ti2b`` row-major ``(9, N)``."""  # fmt: skip
+    w = E.OMEGA_EARTH_RAD_S
+    w2 = w * w
+    out = np.empty((15, force.shape[1]))
+    for a in range(force.shape[1]):
+        p, q, r = w_i[0, a], w_i[1, a], w_i[2, a]
+        hx = j[0, 0] * p + j[0, 1] * q + j[0, 2] * r
+        hy = j[1, 0] * p + j[1, 1] * q + j[1, 2] * r
+        hz = j[2, 0] * p + j[2, 1] * q + j[2, 2] * r
+        s = js[a]
+        mx = moment[0, a] - (q * hz - r * hy) * s
+        my = moment[1, a] - (r * hx - p * hz) * s
+        mz = moment[2, a] - (p * hy - q * hx) * s
+        for c in range(3):
+            out[c, a] = (j_inv[c, 0] * mx + j_inv[c, 1] * my + j_inv[c, 2] * mz) / s
+        ox, oy, oz = w * ti2b[2, a], w * ti2b[5, a], w * ti2b[8, a]  # Earth rate, body axes
+        out[3, a] = out[0, a] + (q * oz - r * oy)
+        out[4, a] = out[1, a] + (r * ox - p * oz)
+        out[5, a] = out[2, a] + (p * oy - q * ox)
+        bx, by, bz = force[0, a] / mass, force[1, a] / mass, force[2, a] / mass
+        gx, gy, gz = E.gravity_j2_fps2(r_i[0, a], r_i[1, a], r_i[2, a], radius_ft[a],
+                                       sin_lat_gc[a])  # fmt: skip
+        # gravity less the centripetal acceleration omega x (omega x r) = -omega^2 (x, y, 0)
+        ex, ey = gx + w2 * r_i[0, a], gy + w2 * r_i[1, a]
+        cx, cy, cz = pqr[0, a] + 2.0 * ox, pqr[1, a] + 2.0 * oy, pqr[2, a] + 2.0 * oz
+        u, v, ww = uvw[0, a], uvw[1, a], uvw[2, a]
+        b, cr = (bx, by, bz), (cy * ww - cz * v, cz * u - cx * ww, cx * v - cy * u)
+        for c in range(3):
+            out[6 + c, a] = (b[c] - cr[c]) + (ti2b[3 * c, a] * ex + ti2b[3 * c + 1, a] * ey
+                                              + ti2b[3 * c + 2, a] * gz)  # fmt: skip
+        g = (gx, gy, gz)
+        for c in range(3):
+            out[9 + c, a] = (ti2b[c, a] * bx + ti2b[3 + c, a] * by + ti2b[6 + c, a] * bz) + g[c]
+        out[12, a], out[13, a], out[14, a] = bx, by, bz
+    return out
 
 
 class F18Twin:

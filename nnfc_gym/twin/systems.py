@@ -25,6 +25,7 @@ import numpy as np
 
 from nnfc_gym.plant.model import turbine_thrust_lbf
 from nnfc_gym.plant.paths import ENGINES_XML, SYSTEMS_DIR, TURBINE_XML
+from nnfc_gym.twin.jit import njit
 from nnfc_gym.twin.kernel import FusedFunctions, function_body
 
 FCS_XML = SYSTEMS_DIR / "f18-fcs.xml"
@@ -48,20 +49,50 @@ class ActuatorState:
         return cls(v.copy(), v.copy(), v.copy())
 
 
+def _as_rows(x) -> np.ndarray:
+    """``x`` as a 2-D float array (a view where it is one already): a scalar ``(1, 1)``,
+    ``(N,)`` as ``(1, N)``."""
+    x = np.asarray(x, dtype=float)
+    return x.reshape(1, -1) if x.ndim < 2 else x
+
+
 def actuator_step(cmd, s: ActuatorState, lag, rate, lo, hi, dt_s: float) -> np.ndarray:
     """One ``FGActuator`` frame: Tustin lag (``lag`` in 1/s), rate limit (units/s, both
-    senses), clip to [lo, hi]. Updates ``s`` in place; returns the output."""
-    denom = 2.0 + dt_s * lag
-    ca = dt_s * lag / denom
-    cb = (2.0 - dt_s * lag) / denom
-    y = ca * (cmd + s.lag_in) + s.lag_out * cb
-    s.lag_in[...] = cmd
-    s.lag_out[...] = y
-    delta = y - s.rate_out
-    y = np.where(delta > dt_s * rate, s.rate_out + rate * dt_s, y)
-    y = np.where(delta < dt_s * -rate, s.rate_out + -rate * dt_s, y)
-    s.rate_out[...] = y
-    return np.minimum(np.maximum(y, lo), hi)  # np.clip's result, without its Python wrapper
+    senses), clip to [lo, hi]. ``cmd`` and the state are ``(N,)`` or ``(rows, N)``; the
+    parameters are scalars, ``(N,)``, ``(rows, 1)`` or ``(rows, N)``. Updates ``s`` in place;
+    returns the output (:func:`actuator_rows`)."""
+    cmd = np.asarray(cmd, dtype=float)
+    out = np.empty(cmd.shape)
+    actuator_rows(_as_rows(cmd), _as_rows(s.lag_in), _as_rows(s.lag_out), _as_rows(s.rate_out),
+                  _as_rows(lag), _as_rows(rate), _as_rows(lo), _as_rows(hi), float(dt_s),
+                  _as_rows(out))  # fmt: skip
+    return out
+
+
+@njit
+def actuator_rows(cmd, lag_in, lag_out, rate_out, lag, rate, lo, hi, dt_s, out):
+    """:func:`actuator_step` on ``(rows, N)`` arrays, parameters indexed as they broadcast
+    (a dimension of 1 repeats)."""
+    for r in range(cmd.shape[0]):
+        for a in range(cmd.shape[1]):
+            k = lag[r if lag.shape[0] > 1 else 0, a if lag.shape[1] > 1 else 0]
+            rt = rate[r if rate.shape[0] > 1 else 0, a if rate.shape[1] > 1 else 0]
+            denom = 2.0 + dt_s * k
+            ca = dt_s * k / denom
+            cb = (2.0 - dt_s * k) / denom
+            c = cmd[r, a]
+            y = ca * (c + lag_in[r, a]) + lag_out[r, a] * cb
+            lag_in[r, a] = c
+            lag_out[r, a] = y
+            delta = y - rate_out[r, a]
+            if delta > dt_s * rt:
+                y = rate_out[r, a] + rt * dt_s
+            if delta < dt_s * -rt:
+                y = rate_out[r, a] + -rt * dt_s
+            rate_out[r, a] = y
+            y = max(y, lo[r if lo.shape[0] > 1 else 0, a if lo.shape[1] > 1 else 0])
+            out[r, a] = min(y, hi[r if hi.shape[0] > 1 else 0, a if hi.shape[1] > 1 else 0])
+    return out
 
 
 def _number(el: ET.Element, tag: str) -> float:
