@@ -29,9 +29,13 @@ def require() -> None:
         raise ImportError(MISSING)
 
 
-def njit(fn: Callable) -> Callable:
-    """``numba.njit(cache=True, fastmath=False)`` of ``fn``; without numba a stand-in that
-    raises :class:`ImportError` (:data:`MISSING`) when called."""
+def njit(fn: Callable | None = None, *, inline: bool = False) -> Callable:
+    """``numba.njit(cache=True, error_model="numpy")`` of ``fn`` (division by zero gives
+    inf/NaN as in numpy; ``inline``: inlined into its callers, for a small per-element
+    helper); without numba a stand-in that raises :class:`ImportError` (:data:`MISSING`)
+    when called. Use as ``@njit`` or ``@njit(inline=True)``."""
+    if fn is None:
+        return lambda f: njit(f, inline=inline)
     if numba is None:
 
         def missing(*args, **kwargs):
@@ -41,4 +45,4 @@ def njit(fn: Callable) -> Callable:
         missing.__doc__ = fn.__doc__
         missing.py_func = fn
         return missing
-    return numba.njit(cache=True, error_model="numpy")(fn)
+    return numba.njit(cache=True, error_model="numpy", inline="always" if inline else "never")(fn)

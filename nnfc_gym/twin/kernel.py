@@ -149,15 +149,16 @@ class UniformGrid:
         (:func:`locate_one` per value)."""
         v = np.ascontiguousarray(v, dtype=float)
         cells = self.cell_interval if self.uniform else np.zeros(1, dtype=np.int64)
-        return _locate_batch(v, self.x, self.inv_dx, self.step, cells)
+        inv_step = 1.0 / self.step if self.uniform else 0.0
+        return _locate_batch(v, self.x, self.inv_dx, inv_step, cells)
 
 
-@njit
-def locate_one(v, g, grid_x, grid_n, grid_inv_dx, grid_step, grid_cells, grid_ncells):
+@njit(inline=True)
+def locate_one(v, g, grid_x, grid_n, grid_inv_dx, grid_inv_step, grid_cells, grid_ncells):
     """(interval, fraction) of one value on the breakpoints ``grid_x[g, :grid_n[g]]``,
-    clamped at the ends as ``FGTable``: a uniform lookup when ``grid_step[g]`` > 0 (cell
-    ``k`` of ``grid_cells[g]`` is the interval holding it), a binary search otherwise. NaN
-    gives interval 0 and a NaN fraction."""
+    clamped at the ends as ``FGTable``: a uniform lookup when ``grid_inv_step[g]`` > 0 (one
+    over the step; cell ``k`` of ``grid_cells[g]`` is the interval holding it), a binary
+    search otherwise. NaN gives interval 0 and a NaN fraction."""
     n = grid_n[g]
     x0, x1 = grid_x[g, 0], grid_x[g, n - 1]
     vc = v
@@ -165,9 +166,9 @@ def locate_one(v, g, grid_x, grid_n, grid_inv_dx, grid_step, grid_cells, grid_nc
         vc = x0
     elif vc > x1:
         vc = x1
-    step = grid_step[g]
-    if step > 0.0:
-        t = (vc - x0) * (1.0 / step)
+    inv_step = grid_inv_step[g]
+    if inv_step > 0.0:
+        t = (vc - x0) * inv_step
         k = int(t) if t >= 0.0 else 0  # NaN: cell 0
         if k > grid_ncells[g] - 1:
             k = grid_ncells[g] - 1
@@ -185,11 +186,11 @@ def locate_one(v, g, grid_x, grid_n, grid_inv_dx, grid_step, grid_cells, grid_nc
 
 
 @njit
-def _locate_batch(v, x, inv_dx, step, cells):
+def _locate_batch(v, x, inv_dx, inv_step, cells):
     i = np.empty(v.shape[0], dtype=np.int64)
     fr = np.empty(v.shape[0])
     gx, gn, gd = x.reshape(1, -1), np.array([x.shape[0]]), inv_dx.reshape(1, -1)
-    gs, gc, gnc = np.array([step]), cells.reshape(1, -1), np.array([cells.shape[0]])
+    gs, gc, gnc = np.array([inv_step]), cells.reshape(1, -1), np.array([cells.shape[0]])
     for a in range(v.shape[0]):
         i[a], fr[a] = locate_one(v[a], 0, gx, gn, gd, gs, gc, gnc)
     return i, fr
@@ -200,22 +201,23 @@ class KernelData:
     """A :class:`FusedFunctions` compiled to arrays for :func:`evaluate_kernel`.
 
     Grids ``g``: ``grid_input[g]`` (row of the inputs), breakpoints ``grid_x[g, :grid_n[g]]``,
-    ``grid_inv_dx``, ``grid_step`` (0: binary search), ``grid_cells[g, :grid_ncells[g]]``.
-    Table groups ``b`` (the tables on one grid or one pair of grids, columns
-    ``group_col0[b]`` on of the column vector, after the signals): row grid ``group_row``,
-    column grid ``group_colgrid`` (-1: one variable), ``group_size`` tables, ``group_cells``
-    cells per row; from ``group_offset[b]`` in ``coefficients`` each cell holds its tables'
-    interpolation coefficients side by side (1-D: d0, d1 - d0; 2-D: d00, dr, dc, drc), so one
-    aircraft reads one contiguous run per group. Monomials ``m``: ``mono_coef``,
-    ``mono_output``, columns ``mono_cols[m, :mono_width[m]]``. Output ``k`` is then multiplied
-    by the columns ``common_cols[common_ptr[k]:common_ptr[k+1]]``."""
+    ``grid_inv_dx``, ``grid_inv_step`` (one over the uniform step; 0: binary search),
+    ``grid_cells[g, :grid_ncells[g]]``. Table groups ``b`` (the tables on one grid or one pair
+    of grids; columns from ``group_col0[b]`` of the column vector, after the signals): row
+    grid ``group_row``, column grid ``group_colgrid`` (-1: one variable), ``group_size``
+    tables, ``group_cells`` cells per row; from ``group_offset[b]`` in ``coefficients`` each
+    cell holds its tables' interpolation coefficients side by side (1-D: d0, d1 - d0; 2-D:
+    d00, dr, dc, drc), so one aircraft reads one contiguous run per group. Monomials of output
+    ``k``: ``mono_ptr[k]`` to ``mono_ptr[k+1]``, each ``mono_coef`` times its columns
+    ``mono_cols[m]`` (``mono_width[m]`` of them, padded with the ones column). Output ``k`` is
+    then multiplied by the columns ``common_cols[common_ptr[k]:common_ptr[k+1]]``."""
 
     n_signals: int
     grid_input: np.ndarray
     grid_x: np.ndarray
     grid_n: np.ndarray
     grid_inv_dx: np.ndarray
-    grid_step: np.ndarray
+    grid_inv_step: np.ndarray
     grid_cells: np.ndarray
     grid_ncells: np.ndarray
     group_row: np.ndarray
@@ -226,7 +228,7 @@ class KernelData:
     group_col0: np.ndarray
     coefficients: np.ndarray
     mono_coef: np.ndarray
-    mono_output: np.ndarray
+    mono_ptr: np.ndarray
     mono_width: np.ndarray
     mono_cols: np.ndarray
     common_ptr: np.ndarray
@@ -260,8 +262,10 @@ class FusedFunctions:
             for body in outputs[name]:
                 monos.extend((k, m) for m in expand(body, constants, inline))
         monos, common = _factor_common_signals(monos, len(self.output_names))
+        monos.sort(key=lambda m: m[0])  # by output (stable: each output's order kept)
         self.n_monomials = len(monos)
         self.data = self._compile(monos, common)
+        self._args = self.data.arrays()
 
     def _compile(self, monos: list[tuple[int, Monomial]], common) -> KernelData:
         signals: dict[str, int] = {}
@@ -302,7 +306,7 @@ class FusedFunctions:
             n_sig, *_grid_arrays(self._grids, self.inputs),
             *_group_arrays(groups, {k: i for i, k in enumerate(grids)}, n_sig),
             np.array([c for _, (c, _, _) in monos], dtype=float),
-            np.array([k for k, _ in monos], dtype=np.int64),
+            np.searchsorted([k for k, _ in monos], np.arange(len(common) + 1)).astype(np.int64),
             np.array([len(s) + len(t) for _, (_, s, t) in monos], dtype=np.int64),
             cols, common_ptr.astype(np.int64), np.array(common_cols, dtype=np.int64),
         )  # fmt: skip
@@ -313,7 +317,7 @@ class FusedFunctions:
         for i, s in enumerate(self.inputs):
             x[i] = inputs[s]
         out = np.empty((len(self.output_names), n))
-        evaluate_kernel(x, out, *self.data.arrays())
+        evaluate_kernel(x, out, *self._args)
         return out
 
 
@@ -333,7 +337,7 @@ def _grid_arrays(grids: Sequence[UniformGrid], inputs: Sequence[str]) -> tuple:
     return (
         np.array([inputs.index(g.var) for g in grids], dtype=i64), x,
         np.array([len(g.x) for g in grids], dtype=i64), inv_dx,
-        np.array([g.step for g in grids], dtype=float), cells,
+        np.array([1.0 / g.step if g.uniform else 0.0 for g in grids]), cells,
         np.array([len(g.cell_interval) if g.uniform else 1 for g in grids], dtype=i64),
     )  # fmt: skip
 
@@ -377,7 +381,7 @@ def evaluate_kernel(
     grid_x,
     grid_n,
     grid_inv_dx,
-    grid_step,
+    grid_inv_step,
     grid_cells,
     grid_ncells,
     group_row,
@@ -388,7 +392,7 @@ def evaluate_kernel(
     group_col0,
     coefficients,
     mono_coef,
-    mono_output,
+    mono_ptr,
     mono_width,
     mono_cols,
     common_ptr,
@@ -403,11 +407,11 @@ def evaluate_kernel(
     gf = np.empty(n_grids)
     v = np.empty(max(ncol, n_signals))
     v[ncol - 1] = 1.0  # the ones column pads the narrower monomials
-    acc = np.empty(n_out)
+    width = mono_cols.shape[1]
     for a in range(inputs.shape[1]):
         for g in range(n_grids):
             gi[g], gf[g] = locate_one(inputs[grid_input[g], a], g, grid_x, grid_n, grid_inv_dx,
-                                      grid_step, grid_cells, grid_ncells)  # fmt: skip
+                                      grid_inv_step, grid_cells, grid_ncells)  # fmt: skip
         for s in range(n_signals):
             v[s] = inputs[s, a]
         for b in range(group_row.shape[0]):
@@ -429,13 +433,13 @@ def evaluate_kernel(
                         + frc * coefficients[o + 3]
                     )
                     o += 4
-        acc[:] = 0.0
-        for m in range(mono_coef.shape[0]):
-            p = mono_coef[m]
-            for w in range(mono_width[m]):
-                p *= v[mono_cols[m, w]]
-            acc[mono_output[m]] += p
         for k in range(n_out):
+            total = 0.0
+            for m in range(mono_ptr[k], mono_ptr[k + 1]):
+                p = mono_coef[m]
+                for w in range(width):  # padded with the ones column: one trip count
+                    p *= v[mono_cols[m, w]]
+                total += p
             for c in range(common_ptr[k], common_ptr[k + 1]):
-                acc[k] *= v[common_cols[c]]
-            out[k, a] = acc[k]
+                total *= v[common_cols[c]]
+            out[k, a] = total

@@ -51,7 +51,7 @@ IC_PASSES = 5
 """Evaluations of an initial condition without given previous-frame accelerations: each
 pass feeds alpha-dot and nz the last one's (the plant's repeated ``RunIC`` does the same;
 the memory contracts by ~1e-2 a pass), so an accelerating start is at its fixed point."""
-CHUNK = 2048
+CHUNK = 4096
 """Aircraft per block of a step: a block's arrays stay in the CPU cache while the per-call
 cost of numpy is spread over many aircraft (measured on 2 shared cores, 1 MiB L2 each, us per
 aircraft at N = 4,096: blocks of 512: 4.6-4.9, 1,024: 3.0-3.5, 2,048: 2.4-2.9, one block of

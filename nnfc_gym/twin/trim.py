@@ -35,8 +35,7 @@ def guess_table() -> dict[str, np.ndarray]:
 
         mm, hh = np.meshgrid(GUESS_MACH, GUESS_ALTITUDE_FT, indexing="ij")
         twin = F18Twin(mm.size)
-        t = trim_batch(twin, mach=mm.ravel(), altitude_ft=hh.ravel(), guess=False,
-                       iterations=10)
+        t = trim_batch(twin, mach=mm.ravel(), altitude_ft=hh.ravel(), guess=False, iterations=10)
         for key in ("alpha_deg", "stabilator_deg", "throttle"):
             v = np.where(t["ok"], t[key], np.nan)
             _guess_table[key] = v.reshape(mm.shape)
@@ -50,8 +49,13 @@ def initial_guess(mach, altitude_ft) -> np.ndarray:
     from scipy.interpolate import RegularGridInterpolator
 
     table = guess_table()
-    pts = np.stack([np.clip(mach, GUESS_MACH[0], GUESS_MACH[-1]),
-                    np.clip(altitude_ft, GUESS_ALTITUDE_FT[0], GUESS_ALTITUDE_FT[-1])], axis=-1)
+    pts = np.stack(
+        [
+            np.clip(mach, GUESS_MACH[0], GUESS_MACH[-1]),
+            np.clip(altitude_ft, GUESS_ALTITUDE_FT[0], GUESS_ALTITUDE_FT[-1]),
+        ],
+        axis=-1,
+    )
     out = []
     for key, default in zip(("alpha_deg", "stabilator_deg", "throttle"), DEFAULT_GUESS,
                             strict=True):  # fmt: skip
