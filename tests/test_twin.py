@@ -1,5 +1,7 @@
 """The batched twin: its fused kernel against F18Model, integrators, trim, systems, failures."""
 
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -153,3 +155,14 @@ def test_trim_from_the_guess_table_is_the_trim_from_the_default_start():
     assert a["ok"].all() and b["ok"].all()
     for key in ("alpha_deg", "stabilator_deg", "throttle"):
         assert np.abs(a[key] - b[key]).max() < 1e-7, key
+
+
+def test_without_numba_the_package_imports_and_the_twin_says_what_to_install():
+    code = (
+        "import sys; sys.modules['numba'] = None\n"
+        "import nnfc_gym, nnfc_gym.twin\n"
+        "from nnfc_gym.twin import F18Twin\n"
+        "try:\n    F18Twin(1)\nexcept ImportError as e:\n    print('ImportError:', e)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "ImportError:" in out.stdout and "nnfc-gym[twin]" in out.stdout, out.stdout + out.stderr

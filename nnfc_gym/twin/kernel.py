@@ -1,25 +1,29 @@
-"""The XML's function trees compiled into one fused numpy kernel over a batch of aircraft.
+"""The XML's function trees compiled into one fused kernel over a batch of aircraft.
 
 :class:`FusedFunctions` reads JSBSim ``<function>`` elements (the subset
 :mod:`nnfc_gym.plant.xmlfunc` supports: ``product``, ``sum``, ``property``, ``value``,
 ``table`` of one or two variables) and rewrites every function as a sum of *monomials*,
-``coefficient x signal x ... x table x ...``. At evaluation:
+``coefficient x signal x ... x table x ...``, then compiles them to data
+(:class:`KernelData`: breakpoints, per-cell table coefficients, index arrays). One static
+numba function, :func:`evaluate_kernel`, evaluates any such data aircraft by aircraft:
 
-- each distinct breakpoint grid (a variable and its breakpoints) is located once for the
-  whole batch and shared by every table on it, by a uniform-grid lookup where the
-  breakpoints are multiples of one step (every aerodynamic grid of this aircraft: an index
-  is a floor and a table read, not a search), by binary search otherwise (the engine's
-  power-lever breakpoints);
-- the tables on one grid (or one pair of grids) are stacked as per-interval (per-cell)
-  coefficients and interpolated together;
-- the monomials are products of rows of one ``(columns, N)`` array, summed into the outputs
-  with one matrix product; a signal every monomial of an output shares (the dynamic pressure
-  of every aerodynamic coefficient) is taken out and multiplies the output's sum once.
+- each distinct breakpoint grid (a variable and its breakpoints) is located once per
+  aircraft and shared by every table on it, by a uniform-grid lookup where the breakpoints are
+  multiples of one step (every aerodynamic grid of this aircraft: an index is a multiply and
+  a table read, not a search), by binary search otherwise (the engine's power-lever
+  breakpoints);
+- the tables on one grid (or one pair of grids) keep their per-interval (per-cell)
+  coefficients side by side, so an aircraft reads one contiguous run per group;
+- the monomials are products of those columns, summed per output; a signal every monomial of
+  an output shares (the dynamic pressure of every aerodynamic coefficient) is taken out and
+  multiplies the output's sum once.
 
-Nothing is hand-copied: the numbers come from the XML at construction, so a regenerated
-aircraft file is picked up as it is. Interpolation is JSBSim's ``FGTable`` (linear, clamped at
-the ends), the arithmetic of :func:`nnfc_gym.plant.xmlfunc.interp2`; ``tests/test_twin.py``
-holds the kernel to :class:`nnfc_gym.plant.F18Model` within 1e-9 relative.
+Nothing is hand-copied and no source is generated: the numbers come from the XML at
+construction, so a regenerated aircraft file is picked up as it is, and the compiled function
+is cached on disk (:mod:`nnfc_gym.twin.jit`). Interpolation is JSBSim's ``FGTable`` (linear,
+clamped at the ends), the arithmetic of :func:`nnfc_gym.plant.xmlfunc.interp2`;
+``tests/test_twin.py`` holds the kernel to :class:`nnfc_gym.plant.F18Model` within 1e-9
+relative.
 """
 
 from __future__ import annotations
@@ -372,18 +376,11 @@ def _group_arrays(groups: Mapping[tuple, Mapping], gindex: Mapping[tuple, int], 
             flat)  # fmt: skip
 
 
-@njit
-def evaluate_kernel(
-    inputs,
-    out,
-    n_signals,
-    grid_input,
-    grid_x,
-    grid_n,
-    grid_inv_dx,
-    grid_inv_step,
-    grid_cells,
-    grid_ncells,
+@njit(inline=True)
+def interpolate_groups(
+    v,
+    gi,
+    gf,
     group_row,
     group_colgrid,
     group_size,
@@ -391,55 +388,63 @@ def evaluate_kernel(
     group_offset,
     group_col0,
     coefficients,
-    mono_coef,
-    mono_ptr,
-    mono_width,
-    mono_cols,
-    common_ptr,
-    common_cols,
 ):
-    """The outputs ``out`` ``(n_outputs, N)`` of a :class:`KernelData` at ``inputs``
-    ``(n_inputs, N)``, aircraft by aircraft: locate every grid once, interpolate every
-    group's tables (linear or bilinear, per-cell coefficients), sum the monomials, multiply
-    each output by its common factors."""  # fmt: skip
-    n_grids, n_out, ncol = grid_input.shape[0], out.shape[0], mono_cols.max() + 1
-    gi = np.empty(n_grids, dtype=np.int64)
-    gf = np.empty(n_grids)
+    """Every table of one aircraft into its column of ``v``, group by group (linear or
+    bilinear from the per-cell coefficients) at the grid locations ``gi``, ``gf``."""  # fmt: skip
+    for b in range(group_row.shape[0]):
+        i, fr, c, k = gi[group_row[b]], gf[group_row[b]], group_col0[b], group_size[b]
+        if group_colgrid[b] < 0:
+            o = group_offset[b] + 2 * k * i
+            for t in range(k):
+                v[c + t] = coefficients[o] + fr * coefficients[o + 1]
+                o += 2
+        else:
+            j, fc = gi[group_colgrid[b]], gf[group_colgrid[b]]
+            o = group_offset[b] + 4 * k * (i * group_cells[b] + j)
+            frc = fr * fc
+            for t in range(k):
+                v[c + t] = (coefficients[o] + fr * coefficients[o + 1]
+                            + fc * coefficients[o + 2] + frc * coefficients[o + 3])  # fmt: skip
+                o += 4
+
+
+@njit(inline=True)
+def sum_monomials(v, k, mono_coef, mono_ptr, mono_cols, common_ptr, common_cols):
+    """Output ``k`` of one aircraft from its columns ``v``: the sum of its monomials (each
+    padded to one width with the ones column), times its common factors."""
+    total = 0.0
+    for m in range(mono_ptr[k], mono_ptr[k + 1]):
+        p = mono_coef[m]
+        for w in range(mono_cols.shape[1]):
+            p *= v[mono_cols[m, w]]
+        total += p
+    for c in range(common_ptr[k], common_ptr[k + 1]):
+        total *= v[common_cols[c]]
+    return total
+
+
+@njit
+def evaluate_kernel(inputs, out, n_signals, grid_input, grid_x, grid_n, grid_inv_dx,
+                    grid_inv_step, grid_cells, grid_ncells, group_row, group_colgrid, group_size,
+                    group_cells, group_offset, group_col0, coefficients, mono_coef, mono_ptr,
+                    mono_width, mono_cols, common_ptr, common_cols):  # fmt: skip
+    """The outputs ``out`` ``(n_outputs, N)`` of a :class:`KernelData` (its fields in order
+    after ``out``) at ``inputs`` ``(n_inputs, N)``, aircraft by aircraft: locate every grid
+    once (:func:`locate_one`), interpolate every group's tables
+    (:func:`interpolate_groups`), sum each output's monomials (:func:`sum_monomials`)."""
+    ncol = mono_cols.max() + 1
+    gi = np.empty(grid_input.shape[0], dtype=np.int64)
+    gf = np.empty(grid_input.shape[0])
     v = np.empty(max(ncol, n_signals))
     v[ncol - 1] = 1.0  # the ones column pads the narrower monomials
-    width = mono_cols.shape[1]
     for a in range(inputs.shape[1]):
-        for g in range(n_grids):
+        for g in range(grid_input.shape[0]):
             gi[g], gf[g] = locate_one(inputs[grid_input[g], a], g, grid_x, grid_n, grid_inv_dx,
                                       grid_inv_step, grid_cells, grid_ncells)  # fmt: skip
         for s in range(n_signals):
             v[s] = inputs[s, a]
-        for b in range(group_row.shape[0]):
-            i, fr, c, k = gi[group_row[b]], gf[group_row[b]], group_col0[b], group_size[b]
-            if group_colgrid[b] < 0:
-                o = group_offset[b] + 2 * k * i
-                for t in range(k):
-                    v[c + t] = coefficients[o] + fr * coefficients[o + 1]
-                    o += 2
-            else:
-                j, fc = gi[group_colgrid[b]], gf[group_colgrid[b]]
-                o = group_offset[b] + 4 * k * (i * group_cells[b] + j)
-                frc = fr * fc
-                for t in range(k):
-                    v[c + t] = (
-                        coefficients[o]
-                        + fr * coefficients[o + 1]
-                        + fc * coefficients[o + 2]
-                        + frc * coefficients[o + 3]
-                    )
-                    o += 4
-        for k in range(n_out):
-            total = 0.0
-            for m in range(mono_ptr[k], mono_ptr[k + 1]):
-                p = mono_coef[m]
-                for w in range(width):  # padded with the ones column: one trip count
-                    p *= v[mono_cols[m, w]]
-                total += p
-            for c in range(common_ptr[k], common_ptr[k + 1]):
-                total *= v[common_cols[c]]
-            out[k, a] = total
+        interpolate_groups(v, gi, gf, group_row, group_colgrid, group_size, group_cells,
+                           group_offset, group_col0, coefficients)  # fmt: skip
+        for k in range(out.shape[0]):
+            out[k, a] = sum_monomials(v, k, mono_coef, mono_ptr, mono_cols, common_ptr,
+                                      common_cols)  # fmt: skip

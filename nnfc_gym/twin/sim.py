@@ -23,6 +23,11 @@ apart only as the flight itself amplifies rounding. The Earth is JSBSim's rotati
 ellipsoid with J2 gravity (:mod:`nnfc_gym.twin.earth`). Initial conditions are at the
 equator (the plant's default and every scenario's).
 
+The per-aircraft stages (:func:`kinematics_rows`, :func:`air_data_rows`, the fused kernel,
+:func:`wind_to_body`, :func:`acceleration_rows`, the actuators) are numba functions
+(:mod:`nnfc_gym.twin.jit`, the ``twin`` extra); the atmosphere is the plant's own
+:func:`nnfc_gym.plant.atmosphere.standard_atmosphere` on arrays.
+
 Units: ft, s, slug, lbf; angles in rad inside, deg where a name says so. Arrays are ``(N,)``
 per aircraft, ``(3, N)`` per vector, ``(4, N)`` per quaternion or surface set.
 """
@@ -39,6 +44,7 @@ from nnfc_gym.plant.atmosphere import standard_atmosphere
 from nnfc_gym.plant.paths import AIRCRAFT_XML, ENGINE_DIR
 from nnfc_gym.twin import earth as E
 from nnfc_gym.twin.jit import njit
+from nnfc_gym.twin.jit import require as require_numba
 from nnfc_gym.twin.kernel import FusedFunctions, function_body
 from nnfc_gym.twin.systems import ActuatorState, EngineSystem, SurfaceActuators
 from nnfc_gym.twin.turbulence import DrydenTurbulence
@@ -52,10 +58,11 @@ IC_PASSES = 5
 pass feeds alpha-dot and nz the last one's (the plant's repeated ``RunIC`` does the same;
 the memory contracts by ~1e-2 a pass), so an accelerating start is at its fixed point."""
 CHUNK = 4096
-"""Aircraft per block of a step: a block's arrays stay in the CPU cache while the per-call
-cost of numpy is spread over many aircraft (measured on 2 shared cores, 1 MiB L2 each, us per
-aircraft at N = 4,096: blocks of 512: 4.6-4.9, 1,024: 3.0-3.5, 2,048: 2.4-2.9, one block of
-4,096: 4.6-7.0)."""
+"""Aircraft per block of a step. The per-aircraft stages are compiled loops
+(:mod:`nnfc_gym.twin.jit`) that make no temporaries, so blocks only bound the few
+``(rows, block)`` arrays between stages; a block of 4,096 spreads the Python per-call cost
+over many aircraft (measured on 2 shared cores at N = 4,096, load 5-6, us per aircraft:
+blocks of 1,024: 2.5-2.9, 2,048: 2.7-2.8, 4,096: 1.9-2.4)."""
 AXES = ("DRAG", "SIDE", "LIFT", "ROLL", "PITCH", "YAW")
 INTEGRATORS = {
     "simulation/integrator/rate/rotational": 1,  # rectangular Euler
@@ -361,6 +368,7 @@ class F18Twin:
     """
 
     def __init__(self, n: int, dt_s: float = DEFAULT_DT_S, model: F18Model | None = None):
+        require_numba()
         if int(n) < 1:
             raise ValueError(f"n must be >= 1, got {n!r}")
         self.n = n = int(n)
