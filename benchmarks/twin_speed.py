@@ -14,6 +14,14 @@ twin's state arrays plus the peak of one step's temporaries (``tracemalloc``), d
 
 The last line is ``twin/plant ratio at N=4096: X`` (the issue's target: >= 20, at least 10).
 ``--profile`` prints the top functions of a cProfile of the twin at N = 4096.
+
+The twin's per-aircraft stages are numba functions (the ``twin`` extra, also in ``rl``). What
+numba costs, measured on the 2-core CI-sized machine: numba 0.68 + llvmlite 0.50 are 3.8 +
+59.7 MB of wheels, 35 + 173 MB installed; the first process after an install compiles every
+stage once, about 20 s of CPU (23 s wall at load 5), and writes the result beside the sources
+(``cache=True``); every later process loads it, and its first ``F18Twin`` + trim + step takes
+0.7-1.3 s (the trim table's 0.4 s included). ``import numba`` adds about 0.5 s to importing
+``nnfc_gym.twin``. The rates below are measured after the compile (a warm-up step).
 """
 
 from __future__ import annotations

@@ -228,10 +228,12 @@ class EngineSystem:
               if f.findtext("output", "").strip() == "fcs/throttle-pos-norm[0]"]  # fmt: skip
         if len(tp) != 1:
             raise ValueError(f"{engines_xml}: one fcs_function must set fcs/throttle-pos-norm[0]")
-        self.throttle_pos = FusedFunctions({"tp": [function_body(tp[0].find("function"))]})
-        self._load_turbine(turbine_xml)
+        turbine = self._load_turbine(turbine_xml)
+        # the throttle position and the turbine's tables: one kernel, one pass per aircraft
+        self.kernel = FusedFunctions({"tp": [function_body(tp[0].find("function"))], **turbine})
 
-    def _load_turbine(self, turbine_xml: Path) -> None:
+    def _load_turbine(self, turbine_xml: Path) -> dict[str, list[ET.Element]]:
+        """Read the turbine's ratings and spool numbers; returns its thrust functions."""
         tur = ET.parse(turbine_xml).getroot()
         for tag, want in (("augmented", 1), ("augmethod", 2), ("injected", 0)):
             if int(_turbine_number(tur, tag)) != want:
@@ -244,7 +246,7 @@ class EngineSystem:
         names = ("IdleThrust", "MilThrust", "AugThrust")
         if not all(k in fns for k in names):
             raise ValueError(f"{turbine_xml}: functions {names} expected")
-        self.tables = FusedFunctions({k: [function_body(fns[k])] for k in names})
+        return {k: [function_body(fns[k])] for k in names}
 
     def thrust_lbf(self, pla_norm, mach, altitude_ft) -> np.ndarray:
         """Thrust of one engine (lbf) at power-lever positions ``pla_norm`` (0..1), Mach and
@@ -252,14 +254,11 @@ class EngineSystem:
         throttle position split into dry and afterburner as FGTurbine splits it, N2 and
         N2norm in its arithmetic), the steady law :func:`turbine_thrust_lbf`.
         ``tests/test_twin.py`` shows JSBSim's spool at its target over throttle steps."""
-        n = len(pla_norm)
-        tp = self.throttle_pos.evaluate({self.output: pla_norm}, n)[0]
+        inputs = {self.output: pla_norm, "velocities/mach": mach, "position/h-sl-ft": altitude_ft}
+        tp, idle, mil, aug_t = self.kernel.evaluate(inputs, len(pla_norm))
         aug = np.maximum(tp - 1.0, 0.0)  # FGTurbine: AugmentCmd = ThrottlePos - 1 above 1
         n2 = self.idle_n2 + (tp - aug) * self.n2_span
         n2norm = (n2 - self.idle_n2) / self.n2_span
-        idle, mil, aug_t = self.tables.evaluate(
-            {"velocities/mach": mach, "position/h-sl-ft": altitude_ft}, n
-        )
         return turbine_thrust_lbf(
             idle, mil, aug_t, n2norm, aug, self.mil_rating_lbf, self.max_rating_lbf
         )
