@@ -4,12 +4,13 @@ The plant steps one JSBSim F/A-18 from a trim at Mach 0.6 / 10,000 ft; the twin 
 aircraft trimmed over Mach 0.5-0.9 and 5,000-30,000 ft with held surfaces. Rates are best of
 ``--repeats`` in this process's CPU time (``time.process_time``, one core), so load on a
 shared machine moves them less than wall time would; the ratio is of two rates measured side
-by side. BLAS is held to one thread (the kernel's small matrix products;
+by side: the plant and the twin at N = 4096 take turns in each round, so a burst of load
+falls on both. BLAS is held to one thread (the kernel's small matrix products;
 ``OPENBLAS_NUM_THREADS``/``OMP_NUM_THREADS`` unless already set): process time would
 otherwise charge a second core's BLAS thread to a one-core rate. Memory per aircraft: the
 twin's state arrays plus the peak of one step's temporaries (``tracemalloc``), divided by N.
 
-    python benchmarks/twin_speed.py [--steps-plant 5000] [--seconds 1.0] [--repeats 3]
+    python benchmarks/twin_speed.py [--steps-plant 5000] [--seconds 1.0] [--repeats 5]
                                     [--profile] [--sizes 1 64 1024 4096 8192]
 
 The last line is ``twin/plant ratio at N=4096: X`` (the issue's target: >= 20, at least 10).
@@ -45,18 +46,19 @@ from nnfc_gym.twin import F18Twin  # noqa: E402
 SIZES = (1, 64, 1024, 4096, 8192)
 
 
-def plant_rate(steps: int, repeats: int) -> float:
-    """Best ``F18Plant.step`` calls per CPU second."""
+def plant_timer(steps: int):
+    """A function timing ``steps`` calls of ``F18Plant.step``: returns steps per CPU second."""
     plant = F18Plant()
     d = plant.reset(0.6, 10_000.0).stabilator_deg
-    best = 0.0
-    for _ in range(repeats):
+
+    def run() -> float:
         plant.reset(0.6, 10_000.0)
         t = time.process_time()
         for _ in range(steps):
             plant.step(d, d, 0.0)
-        best = max(best, steps / (time.process_time() - t))
-    return best
+        return steps / (time.process_time() - t)
+
+    return run
 
 
 def trimmed_twin(n: int) -> tuple[F18Twin, np.ndarray]:
@@ -66,18 +68,30 @@ def trimmed_twin(n: int) -> tuple[F18Twin, np.ndarray]:
     return twin, np.stack([s, s, np.zeros(n)])
 
 
-def twin_rate(n: int, seconds: float, repeats: int) -> float:
-    """Best aircraft-steps per CPU second of ``F18Twin.step`` at ``n`` aircraft."""
+def twin_timer(n: int, seconds: float):
+    """A function timing about ``seconds`` of CPU of ``F18Twin.step`` at ``n`` aircraft:
+    returns aircraft-steps per CPU second."""
     twin, cmd = trimmed_twin(n)
     t = time.process_time()
-    twin.step(cmd)
+    twin.step(cmd)  # warm-up (and the compiled stages' first call)
     steps = max(3, int(seconds / max(time.process_time() - t, 1e-6)))
-    best = 0.0
-    for _ in range(repeats):
+
+    def run() -> float:
         t = time.process_time()
         for _ in range(steps):
             twin.step(cmd)
-        best = max(best, n * steps / (time.process_time() - t))
+        return n * steps / (time.process_time() - t)
+
+    return run
+
+
+def best_interleaved(timers, repeats: int) -> list[float]:
+    """The best rate of each timer over ``repeats`` rounds, the timers taking turns in each
+    round, so on a shared machine a burst of load falls on all of them alike."""
+    best = [0.0] * len(timers)
+    for _ in range(repeats):
+        for k, run in enumerate(timers):
+            best[k] = max(best[k], run())
     return best
 
 
@@ -108,16 +122,20 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps-plant", type=int, default=5000)
     ap.add_argument("--seconds", type=float, default=1.0, help="CPU seconds per twin size")
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--profile", action="store_true")
     ap.add_argument("--sizes", type=int, nargs="+", default=list(SIZES),
                     help="twin sizes (4096 is always measured: the last line's)")  # fmt: skip
     a = ap.parse_args()
-    r_plant = plant_rate(a.steps_plant, a.repeats)
+    # the ratio's two rates are timed in turns, round by round (best of --repeats each)
+    r_plant, r_ratio = best_interleaved(
+        [plant_timer(a.steps_plant), twin_timer(4096, a.seconds)], a.repeats
+    )
     print(f"F18Plant.step:       {r_plant:12.0f} steps/s ({1e6 / r_plant:.1f} us/step)")
-    rates = {}
+    rates = {4096: r_ratio}
     for n in sorted(set(a.sizes) | {4096}):
-        rates[n] = twin_rate(n, a.seconds, a.repeats)
+        if n != 4096:
+            rates[n] = best_interleaved([twin_timer(n, a.seconds)], a.repeats)[0]
         us = 1e6 / rates[n]
         print(f"F18Twin.step N={n:5d}: {rates[n]:12.0f} aircraft-steps/s "
               f"({us:.2f} us per aircraft, x{rates[n] / r_plant:.1f} the plant)")  # fmt: skip

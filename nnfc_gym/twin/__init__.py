@@ -1,4 +1,8 @@
-"""A batched F/A-18 twin: thousands of aircraft per numpy call, held to JSBSim.
+"""A batched F/A-18 twin: thousands of aircraft per call, held to JSBSim.
+
+Its per-aircraft stages are compiled by numba (the ``twin`` extra, also in ``rl``:
+``pip install 'nnfc-gym[twin]'``; :mod:`nnfc_gym.twin.jit`); without numba this package still
+imports and :class:`F18Twin` raises :class:`ImportError` saying what to install.
 
 - :class:`F18Twin`: N aircraft stepped together (:mod:`nnfc_gym.twin.sim`), from the same
   XML as the JSBSim plant through a fused kernel (:mod:`nnfc_gym.twin.kernel`), on JSBSim's
