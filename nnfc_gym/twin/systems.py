@@ -25,6 +25,7 @@ import numpy as np
 
 from nnfc_gym.plant.model import turbine_thrust_lbf
 from nnfc_gym.plant.paths import ENGINES_XML, SYSTEMS_DIR, TURBINE_XML
+from nnfc_gym.twin.jit import njit
 from nnfc_gym.twin.kernel import FusedFunctions, function_body
 
 FCS_XML = SYSTEMS_DIR / "f18-fcs.xml"
@@ -48,20 +49,50 @@ class ActuatorState:
         return cls(v.copy(), v.copy(), v.copy())
 
 
+def _as_rows(x) -> np.ndarray:
+    """``x`` as a 2-D float array (a view where it is one already): a scalar ``(1, 1)``,
+    ``(N,)`` as ``(1, N)``."""
+    x = np.asarray(x, dtype=float)
+    return x.reshape(1, -1) if x.ndim < 2 else x
+
+
 def actuator_step(cmd, s: ActuatorState, lag, rate, lo, hi, dt_s: float) -> np.ndarray:
     """One ``FGActuator`` frame: Tustin lag (``lag`` in 1/s), rate limit (units/s, both
-    senses), clip to [lo, hi]. Updates ``s`` in place; returns the output."""
-    denom = 2.0 + dt_s * lag
-    ca = dt_s * lag / denom
-    cb = (2.0 - dt_s * lag) / denom
-    y = ca * (cmd + s.lag_in) + s.lag_out * cb
-    s.lag_in[...] = cmd
-    s.lag_out[...] = y
-    delta = y - s.rate_out
-    y = np.where(delta > dt_s * rate, s.rate_out + rate * dt_s, y)
-    y = np.where(delta < dt_s * -rate, s.rate_out + -rate * dt_s, y)
-    s.rate_out[...] = y
-    return np.minimum(np.maximum(y, lo), hi)  # np.clip's result, without its Python wrapper
+    senses), clip to [lo, hi]. ``cmd`` and the state are ``(N,)`` or ``(rows, N)``; the
+    parameters are scalars, ``(N,)``, ``(rows, 1)`` or ``(rows, N)``. Updates ``s`` in place;
+    returns the output (:func:`actuator_rows`)."""
+    cmd = np.asarray(cmd, dtype=float)
+    out = np.empty(cmd.shape)
+    actuator_rows(_as_rows(cmd), _as_rows(s.lag_in), _as_rows(s.lag_out), _as_rows(s.rate_out),
+                  _as_rows(lag), _as_rows(rate), _as_rows(lo), _as_rows(hi), float(dt_s),
+                  _as_rows(out))  # fmt: skip
+    return out
+
+
+@njit
+def actuator_rows(cmd, lag_in, lag_out, rate_out, lag, rate, lo, hi, dt_s, out):
+    """:func:`actuator_step` on ``(rows, N)`` arrays, parameters indexed as they broadcast
+    (a dimension of 1 repeats)."""
+    for r in range(cmd.shape[0]):
+        for a in range(cmd.shape[1]):
+            k = lag[r if lag.shape[0] > 1 else 0, a if lag.shape[1] > 1 else 0]
+            rt = rate[r if rate.shape[0] > 1 else 0, a if rate.shape[1] > 1 else 0]
+            denom = 2.0 + dt_s * k
+            ca = dt_s * k / denom
+            cb = (2.0 - dt_s * k) / denom
+            c = cmd[r, a]
+            y = ca * (c + lag_in[r, a]) + lag_out[r, a] * cb
+            lag_in[r, a] = c
+            lag_out[r, a] = y
+            delta = y - rate_out[r, a]
+            if delta > dt_s * rt:
+                y = rate_out[r, a] + rt * dt_s
+            if delta < dt_s * -rt:
+                y = rate_out[r, a] + -rt * dt_s
+            rate_out[r, a] = y
+            y = max(y, lo[r if lo.shape[0] > 1 else 0, a if lo.shape[1] > 1 else 0])
+            out[r, a] = min(y, hi[r if hi.shape[0] > 1 else 0, a if hi.shape[1] > 1 else 0])
+    return out
 
 
 def _number(el: ET.Element, tag: str) -> float:
@@ -197,10 +228,12 @@ class EngineSystem:
               if f.findtext("output", "").strip() == "fcs/throttle-pos-norm[0]"]  # fmt: skip
         if len(tp) != 1:
             raise ValueError(f"{engines_xml}: one fcs_function must set fcs/throttle-pos-norm[0]")
-        self.throttle_pos = FusedFunctions({"tp": [function_body(tp[0].find("function"))]})
-        self._load_turbine(turbine_xml)
+        turbine = self._load_turbine(turbine_xml)
+        # the throttle position and the turbine's tables: one kernel, one pass per aircraft
+        self.kernel = FusedFunctions({"tp": [function_body(tp[0].find("function"))], **turbine})
 
-    def _load_turbine(self, turbine_xml: Path) -> None:
+    def _load_turbine(self, turbine_xml: Path) -> dict[str, list[ET.Element]]:
+        """Read the turbine's ratings and spool numbers; returns its thrust functions."""
         tur = ET.parse(turbine_xml).getroot()
         for tag, want in (("augmented", 1), ("augmethod", 2), ("injected", 0)):
             if int(_turbine_number(tur, tag)) != want:
@@ -213,7 +246,7 @@ class EngineSystem:
         names = ("IdleThrust", "MilThrust", "AugThrust")
         if not all(k in fns for k in names):
             raise ValueError(f"{turbine_xml}: functions {names} expected")
-        self.tables = FusedFunctions({k: [function_body(fns[k])] for k in names})
+        return {k: [function_body(fns[k])] for k in names}
 
     def thrust_lbf(self, pla_norm, mach, altitude_ft) -> np.ndarray:
         """Thrust of one engine (lbf) at power-lever positions ``pla_norm`` (0..1), Mach and
@@ -221,14 +254,11 @@ class EngineSystem:
         throttle position split into dry and afterburner as FGTurbine splits it, N2 and
         N2norm in its arithmetic), the steady law :func:`turbine_thrust_lbf`.
         ``tests/test_twin.py`` shows JSBSim's spool at its target over throttle steps."""
-        n = len(pla_norm)
-        tp = self.throttle_pos.evaluate({self.output: pla_norm}, n)[0]
+        inputs = {self.output: pla_norm, "velocities/mach": mach, "position/h-sl-ft": altitude_ft}
+        tp, idle, mil, aug_t = self.kernel.evaluate(inputs, len(pla_norm))
         aug = np.maximum(tp - 1.0, 0.0)  # FGTurbine: AugmentCmd = ThrottlePos - 1 above 1
         n2 = self.idle_n2 + (tp - aug) * self.n2_span
         n2norm = (n2 - self.idle_n2) / self.n2_span
-        idle, mil, aug_t = self.tables.evaluate(
-            {"velocities/mach": mach, "position/h-sl-ft": altitude_ft}, n
-        )
         return turbine_thrust_lbf(
             idle, mil, aug_t, n2norm, aug, self.mil_rating_lbf, self.max_rating_lbf
         )
