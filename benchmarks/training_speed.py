@@ -233,7 +233,8 @@ def time_ppo(
     """``PPO.learn(steps)`` (:class:`Timing`) on ``n_envs`` copies of ``make()`` in a
     ``SubprocVecEnv`` (``vec_env="subproc"``) or a ``DummyVecEnv`` (``"dummy"``), pinned as
     ``nnfc-train`` pins (``pin_cpus``: :func:`agents.rl.cpus.training_layout`), with ``hp``
-    (default the shipped PPO hyperparameters); with ``read_attr``, also that attribute of
+    (default the shipped PPO hyperparameters; a ``steps`` budget under one rollout of
+    ``n_steps`` per env shortens the rollout to it); with ``read_attr``, also that attribute of
     every env at the end."""
     import torch
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
@@ -243,6 +244,9 @@ def time_ppo(
 
     torch.set_num_threads(1)
     hp = copy.deepcopy(hp or DEFAULT_HYPERPARAMETERS["ppo"])
+    per_env = max(steps // n_envs, 1)
+    if hp["n_steps"] > per_env:  # a budget under one rollout (a smoke run): one shorter rollout
+        hp["n_steps"], hp["batch_size"] = per_env, min(hp["batch_size"], per_env * n_envs)
     cls = {"subproc": SubprocVecEnv, "dummy": DummyVecEnv}[vec_env]
     layout = training_layout(pin_cpus, vec_env, n_envs)
     venv = VecNormalize(cls(pinned_factories([make] * n_envs, layout)), gamma=hp["gamma"])

@@ -18,7 +18,8 @@ def test_training_speed_prints_the_ratio_and_its_explanation():
     pytest.importorskip("stable_baselines3")
     out = subprocess.run(
         [sys.executable, str(ROOT / "benchmarks" / "training_speed.py"), "--steps", "1024",
-         "--loop-steps", "400", "--repeats", "1", "--twin-envs", "32", "--twin-steps", "2048"],
+         "--loop-steps", "400", "--repeats", "1", "--twin-envs", "32", "--twin-steps", "2048",
+         "--vec-env", "dummy"],  # in-process envs: the same code, without 8 worker start-ups
         capture_output=True, text=True, timeout=600, check=True,
     ).stdout  # fmt: skip
     rates = {

@@ -14,6 +14,7 @@ from __future__ import annotations
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
+from functools import cache
 from pathlib import Path
 
 import gymnasium as gym
@@ -54,6 +55,7 @@ def test_adaptive_agents_fly_ten_minutes_without_departure_and_with_bounded_weig
         assert f"{60 * LONG_FLIGHT_MINUTES:.0f} s simulated" in r.stdout, (name, r.stdout[-500:])
 
 
+@cache  # the clean flight is the same for every spike case: fly it once per process
 def _fly_with_spike(name: str, q_spike_deg_s: float, samples: int, rates: bool = False):
     env = gym.make("nnfc_gym/F18-v0", scenario="high-g-turn").unwrapped
     agent = agents.make(name).bind(env)
