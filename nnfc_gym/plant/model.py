@@ -7,21 +7,25 @@ truth; ``tests/test_model.py`` holds it to the moments JSBSim computes to 1e-6 r
 
 Conventions (US customary; JSBSim's): body axes x forward, y right, z down; angles in degrees
 where the name says ``_deg``; rates in rad/s; forces lbf; moments lbf ft about the CG.
-Every input may be a scalar or an array; all broadcast together.
+Every input of :meth:`F18Model.aero` may be a scalar or an array; all broadcast together.
+:meth:`F18Model.aero_points` is the same evaluation at one state on Python floats (the
+controllers' per-step path), through the same formulas, so it gives the same numbers.
 """
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from nnfc_gym.plant.atmosphere import flight_condition
 from nnfc_gym.plant.paths import AIRCRAFT_XML, ENGINES_XML, TURBINE_XML
-from nnfc_gym.plant.xmlfunc import Function, Table, interp2_scalar, parse_function
+from nnfc_gym.plant.xmlfunc import Function, Program, function_body, parse_function
 from nnfc_gym.units import G0_FPS2
 
 AXES_FORCE = ("DRAG", "SIDE", "LIFT")
@@ -40,6 +44,7 @@ _AERO_INPUTS = (  # the JSBSim properties of F18Model.aero's inputs, in _env's o
     "fcs/aileron-effective-deg",
     "aero/alphadot-rad_sec",
 )
+_DEFLECTION_ORDER = _AERO_INPUTS[7:10]  # left stab, right stab, rudder (aero_points' order)
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,17 @@ class AeroResult:
     cl_cd_cy: np.ndarray  # wind-axis lift, drag, side-force coefficients
 
 
+class AeroPoint(NamedTuple):
+    """:class:`AeroResult` at one state, each field a 3-tuple of Python floats."""
+
+    force_body_lbf: tuple[float, float, float]
+    moment_cg_lbf_ft: tuple[float, float, float]
+    coeff_force_body: tuple[float, float, float]
+    coeff_moment_cg: tuple[float, float, float]
+    coeff_moment_rp: tuple[float, float, float]
+    cl_cd_cy: tuple[float, float, float]
+
+
 def turbine_thrust_lbf(idle, mil, aug_table, dry, aug, mil_rating_lbf, max_rating_lbf):
     """Steady thrust of one JSBSim turbine (FGTurbine, augmethod 2), lbf: its normalized
     ``IdleThrust``, ``MilThrust`` and ``AugThrust`` table values, the dry throttle (0..1, the
@@ -66,6 +82,14 @@ def turbine_thrust_lbf(idle, mil, aug_table, dry, aug, mil_rating_lbf, max_ratin
     idle_lbf = mil_rating_lbf * idle
     dry_lbf = idle_lbf + (mil_rating_lbf - idle_lbf) * mil * dry * dry
     return dry_lbf + (max_rating_lbf * aug_table - dry_lbf) * aug
+
+
+def _axis_total(functions: list[ET.Element]) -> ET.Element:
+    """An axis's total as one ``<sum>`` of its functions' bodies, added left to right from 0."""
+    total = ET.Element("sum")
+    ET.SubElement(total, "value").text = "0"
+    total.extend(function_body(f) for f in functions)
+    return total
 
 
 def _inch_loc(el: ET.Element) -> np.ndarray:
@@ -109,6 +133,7 @@ class F18Model:
         cg = _inch_loc(mb.find("location"))
         rp = _inch_loc(m.find("location[@name='AERORP']"))
         self.rp_from_cg_ft = self._structural_to_body(rp - cg)
+        self._rp = tuple(self.rp_from_cg_ft.tolist())
         self.nozzles_from_cg_ft = np.array(
             [
                 self._structural_to_body(_inch_loc(f.find("location")) - cg)
@@ -116,10 +141,12 @@ class F18Model:
             ]
         )
         self.axes: dict[str, list[Function]] = {}
-        for axis in root.find("aerodynamics").findall("axis"):
-            self.axes[axis.get("name")] = [parse_function(f) for f in axis.findall("function")]
+        axis_els = {a.get("name"): a.findall("function") for a in root.iter("axis")}
+        for name, fs in axis_els.items():
+            self.axes[name] = [parse_function(f) for f in fs]
         if set(self.axes) != set(AXES_FORCE + AXES_MOMENT):
             raise ValueError(f"{aircraft_xml}: expected axes {AXES_FORCE + AXES_MOMENT}")
+        self._aero = Program(_axis_total(axis_els[ax]) for ax in AXES_FORCE + AXES_MOMENT)
         self.inputs = frozenset().union(*(f.inputs for fs in self.axes.values() for f in fs))
         eng = ET.parse(engines_xml).getroot()
         fcs = {e.get("name"): e for e in eng.iter("fcs_function")}
@@ -129,9 +156,11 @@ class F18Model:
         tur = ET.parse(turbine_xml).getroot()
         self._mil_rating_lbf = float(tur.findtext("milthrust"))
         self._max_rating_lbf = float(tur.findtext("maxthrust"))
-        tables = {f.get("name"): parse_function(f) for f in tur.findall("function")}
-        self._idle, self._mil, self._aug = (
-            tables[k] for k in ("IdleThrust", "MilThrust", "AugThrust")
+        self._thrust_tables = Program(
+            function_body(f)
+            for k in ("IdleThrust", "MilThrust", "AugThrust")
+            for f in tur.findall("function")
+            if f.get("name") == k
         )
 
     @staticmethod
@@ -147,12 +176,50 @@ class F18Model:
         with np.errstate(divide="ignore"):
             inv2v = np.where(vt > 0.05, 0.5 / np.maximum(vt, 0.05), 0.0)
         env = {k: np.asarray(v, dtype=float) for k, v in zip(_AERO_INPUTS, values, strict=True)}
+        return self._geometry(env, inv2v)
+
+    def _env_point(self, vt_fps: float, *values: float) -> dict[str, float]:
+        """:meth:`_env` at one point, in Python floats."""
+        env = dict(zip(_AERO_INPUTS, map(float, values), strict=True))
+        return self._geometry(env, 0.5 / vt_fps if vt_fps > 0.05 else 0.0)
+
+    def _geometry(self, env: dict, inv2v) -> dict:
         env["metrics/Sw-sqft"] = self.wing_area_ft2
         env["metrics/bw-ft"] = self.span_ft
         env["metrics/cbarw-ft"] = self.chord_ft
         env["aero/bi2vel"] = self.span_ft * inv2v
         env["aero/ci2vel"] = self.chord_ft * inv2v
         return env
+
+    def _axis_sums(self, slots: list) -> list:
+        """Each axis's total (``AXES_FORCE + AXES_MOMENT`` order; lbf, lbf ft) from the
+        aerodynamic program's slots (:meth:`~nnfc_gym.plant.xmlfunc.Program.evaluate`)."""
+        return [slots[k] for k in self._aero.outputs]
+
+    def _loads(self, sums, ca, sa, cb, sb, qbar_psf) -> tuple:
+        """Body forces, moments about the CG and their coefficients (:class:`AeroResult`'s
+        fields, each a 3-tuple of components) from the axis totals ``sums`` (lbf, lbf ft;
+        :meth:`_axis_sums`), alpha's and beta's cosines and sines and qbar (psf); on floats or
+        arrays alike."""
+        drag, side, lift, roll, pitch, yaw = sums
+        # Wind axes -> body (JSBSim FGAuxiliary Tw2b); wind-axis force vector (-D, Y, -L).
+        fw0, fw1, fw2 = -drag, side, -lift
+        fx = ca * cb * fw0 - ca * sb * fw1 - sa * fw2
+        fy = sb * fw0 + cb * fw1
+        fz = sa * cb * fw0 - sa * sb * fw1 + ca * fw2
+        a0, a1, a2 = self._rp
+        # moment about the CG: about the reference point plus r x F (np.cross's arithmetic)
+        m_cg = (roll + (a1 * fz - a2 * fy), pitch + (a2 * fx - a0 * fz), yaw + (a0 * fy - a1 * fx))
+        qs = qbar_psf * self.wing_area_ft2
+        ref = (qs * self.span_ft, qs * self.chord_ft, qs * self.span_ft)
+        return (
+            (fx, fy, fz),
+            m_cg,
+            (fx / qs, fy / qs, fz / qs),
+            (m_cg[0] / ref[0], m_cg[1] / ref[1], m_cg[2] / ref[2]),
+            (roll / ref[0], pitch / ref[1], yaw / ref[2]),
+            (lift / qs, drag / qs, side / qs),
+        )
 
     def aero(
         self,
@@ -176,7 +243,8 @@ class F18Model:
 
         Give either ``altitude_ft`` (standard atmosphere) or both ``qbar_psf`` and ``vt_fps``.
         Rates are aerodynamic body rates (rad/s); deflections are the effective deflections the
-        aerodynamics sees (deg; position x effectiveness under a failure)."""
+        aerodynamics sees (deg; position x effectiveness under a failure). :meth:`aero_points`
+        is the same evaluation at one state, in Python floats."""
         if qbar_psf is None or vt_fps is None:
             if altitude_ft is None:
                 raise ValueError("give altitude_ft, or both qbar_psf and vt_fps")
@@ -185,28 +253,65 @@ class F18Model:
             vt_fps, alpha_deg, beta_deg, mach, qbar_psf, p_rad_s, q_rad_s, r_rad_s,
             left_stab_deg, right_stab_deg, rudder_deg, aileron_deg, alphadot_rad_s,
         )  # fmt: skip
-        sums = {ax: sum(f.evaluate(env) for f in fs) for ax, fs in self.axes.items()}
         shape = np.broadcast_shapes(*(np.shape(v) for v in env.values()))
-        drag, side, lift = (np.broadcast_to(sums[a], shape) for a in AXES_FORCE)
-        a = np.radians(np.broadcast_to(env["aero/alpha-deg"], shape))
-        b = np.radians(np.broadcast_to(env["aero/beta-deg"], shape))
-        ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
-        # Wind axes -> body (JSBSim FGAuxiliary Tw2b); wind-axis force vector (-D, Y, -L).
-        fw = np.stack([-drag, side, -lift], axis=-1)
-        fx = ca * cb * fw[..., 0] - ca * sb * fw[..., 1] - sa * fw[..., 2]
-        fy = sb * fw[..., 0] + cb * fw[..., 1]
-        fz = sa * cb * fw[..., 0] - sa * sb * fw[..., 1] + ca * fw[..., 2]
-        f_body = np.stack([fx, fy, fz], axis=-1)
-        m_rp = np.stack([np.broadcast_to(sums[a], shape) for a in AXES_MOMENT], axis=-1)
-        m_cg = m_rp + np.cross(self.rp_from_cg_ft, f_body)
-        qs = np.broadcast_to(np.asarray(qbar_psf, dtype=float), shape) * self.wing_area_ft2
+        a = np.radians(env["aero/alpha-deg"])
+        b = np.radians(env["aero/beta-deg"])
+        qbar = env["aero/qbar-psf"]
         with np.errstate(divide="ignore", invalid="ignore"):
-            ref = np.array([self.span_ft, self.chord_ft, self.span_ft])
-            cf = f_body / qs[..., None]
-            cm = m_cg / (qs[..., None] * ref)
-            cm_rp = m_rp / (qs[..., None] * ref)
-            cw = np.stack([lift, drag, side], axis=-1) / qs[..., None]
-        return AeroResult(f_body, m_cg, cf, cm, cm_rp, cw)
+            loads = self._loads(
+                self._axis_sums(self._aero.evaluate(env)),
+                np.cos(a), np.sin(a), np.cos(b), np.sin(b), qbar,
+            )  # fmt: skip
+        return AeroResult(
+            *(np.stack([np.broadcast_to(c, shape) for c in v], axis=-1) for v in loads)
+        )
+
+    def aero_points(
+        self,
+        deflections_deg: Sequence[tuple[float, float, float]],
+        *,
+        alpha_deg: float,
+        beta_deg: float,
+        mach: float,
+        p_rad_s: float,
+        q_rad_s: float,
+        r_rad_s: float,
+        aileron_deg: float = 0.0,
+        alphadot_rad_s: float = 0.0,
+        altitude_ft: float | None = None,
+        qbar_psf: float | None = None,
+        vt_fps: float | None = None,
+    ) -> list[AeroPoint]:
+        """:meth:`aero` at one flight state for each ``(left stab, right stab, rudder)``
+        deflection (deg) of ``deflections_deg``, in Python floats (the per-step path; the same
+        formulas and numbers as :meth:`aero`): everything that does not read the deflections
+        is evaluated once. Arguments as :meth:`aero`'s, one float each; ``qbar_psf`` must be
+        positive."""
+        if qbar_psf is None or vt_fps is None:
+            if altitude_ft is None:
+                raise ValueError("give altitude_ft, or both qbar_psf and vt_fps")
+            vt_fps, qbar_psf = (float(v) for v in flight_condition(mach, altitude_ft))
+        if not qbar_psf > 0.0:
+            raise ValueError(f"aero_points needs qbar_psf > 0, got {qbar_psf}")
+        d0, *rest = deflections_deg
+        env = self._env_point(
+            vt_fps, alpha_deg, beta_deg, mach, qbar_psf, p_rad_s, q_rad_s, r_rad_s,
+            *d0, aileron_deg, alphadot_rad_s,
+        )  # fmt: skip
+        a, b = math.radians(env["aero/alpha-deg"]), math.radians(env["aero/beta-deg"])
+        trig = (math.cos(a), math.sin(a), math.cos(b), math.sin(b), env["aero/qbar-psf"])
+        base = self._aero.evaluate(env)
+        out = [AeroPoint(*self._loads(self._axis_sums(base), *trig))]
+        for d in rest:  # only what reads a deflection that differs from d0 is evaluated again
+            env.update(zip(_DEFLECTION_ORDER, map(float, d), strict=True))
+            changed = frozenset(
+                n for n, v, v0 in zip(_DEFLECTION_ORDER, d, d0, strict=True)
+                if v != v0 or math.copysign(1.0, v) != math.copysign(1.0, v0)
+            )  # fmt: skip
+            slots = base.copy()
+            self._aero.update(slots, env, changed)
+            out.append(AeroPoint(*self._loads(self._axis_sums(slots), *trig)))
+        return out
 
     def _throttle_pos(self, pla_norm) -> tuple:
         """JSBSim turbine throttle of a steady power-lever position: (dry 0..1, afterburner
@@ -218,41 +323,26 @@ class F18Model:
 
     def thrust_lbf(self, mach, altitude_ft, pla_norm) -> np.ndarray:
         """Total thrust of both engines (lbf) at a steady power-lever position (0..1)."""
-        env = {
-            "velocities/mach": np.asarray(mach, dtype=float),
-            "position/h-sl-ft": np.asarray(altitude_ft, dtype=float),
-        }
         dry, aug = self._throttle_pos(pla_norm)
-        idle, mil, aug_t = (f.evaluate(env) for f in (self._idle, self._mil, self._aug))
+        return self._thrust(np.asarray(mach, dtype=float), np.asarray(altitude_ft, dtype=float),
+                            dry, aug)  # fmt: skip
+
+    def _thrust(self, mach, altitude_ft, dry, aug):
+        """:meth:`thrust_lbf` at the turbine throttle ``(dry, aug)`` (:meth:`_throttle_pos`),
+        on floats or arrays."""
+        tables = self._thrust_tables
+        s = tables.evaluate({"velocities/mach": mach, "position/h-sl-ft": altitude_ft})
+        idle, mil, aug_t = (s[k] for k in tables.outputs)
         return 2.0 * turbine_thrust_lbf(
             idle, mil, aug_t, dry, aug, self._mil_rating_lbf, self._max_rating_lbf
         )
 
     def thrust_function(self, pla_norm: float) -> Callable[[float, float], float]:
         """``thrust_lbf(mach, altitude_ft, pla_norm)`` (lbf) at a fixed power-lever position
-        as a function of Mach and altitude (ft) for one point at a time, in plain floats when
-        the turbine's tables are (Mach, altitude) tables on one grid (as this aircraft's are;
-        otherwise through :meth:`thrust_lbf`)."""
-        tabs = [getattr(f, "evaluate", None) for f in (self._idle, self._mil, self._aug)]
-        keys = ("velocities/mach", "position/h-sl-ft")
-        if not all(
-            isinstance(t, Table)
-            and (t.row_var, t.col_var) == keys
-            and np.array_equal(t.rows, tabs[0].rows)
-            and np.array_equal(t.cols, tabs[0].cols)
-            for t in tabs
-        ):
-            return lambda mach, altitude_ft: float(self.thrust_lbf(mach, altitude_ft, pla_norm))
+        as a function of Mach and altitude (ft) for one point at a time, in Python floats
+        (the same numbers)."""
         dry, aug = (float(v) for v in self._throttle_pos(pla_norm))
-        rows, cols = tabs[0].rows.tolist(), tabs[0].cols.tolist()
-        data = [t.data.tolist() for t in tabs]
-        mil_lbf, max_lbf = self._mil_rating_lbf, self._max_rating_lbf
-
-        def thrust(mach: float, altitude_ft: float) -> float:
-            i, m, a = (interp2_scalar(mach, altitude_ft, rows, cols, d) for d in data)
-            return 2.0 * turbine_thrust_lbf(i, m, a, dry, aug, mil_lbf, max_lbf)
-
-        return thrust
+        return lambda mach, altitude_ft: self._thrust(float(mach), float(altitude_ft), dry, aug)
 
     def thrust_moment_lbf_ft(self, thrust_lbf) -> np.ndarray:
         """Moment about the CG (lbf ft, body axes) of a total thrust split evenly on both
