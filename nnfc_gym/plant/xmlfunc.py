@@ -39,7 +39,8 @@ def bilerp(fr, fc, d00, d01, d10, d11):
 def bracket(grid, x: float) -> tuple[int, float]:
     """Interval ``i`` of the sorted sequence ``grid`` holding ``x`` (clamped to its ends) and
     the fraction of the way through it, for one point (:func:`bracket_array` for a batch)."""
-    x = min(max(x, grid[0]), grid[-1])
+    lo, hi = grid[0], grid[-1]
+    x = lo if x < lo else (hi if x > hi else x)  # np.clip's minimum(maximum(x, lo), hi)
     i = bisect_right(grid, x, 1, len(grid) - 1) - 1
     return i, (x - grid[i]) / (grid[i + 1] - grid[i])
 
@@ -175,24 +176,28 @@ class _TableGroup:
         """Add a table's ``data`` (its values on the grid) with its program slot."""
         self.slots.append(slot)
         self._data.append(data)
-        # the point path's data: all tables' values per breakpoint (one variable), or each
-        # table's rows of columns (two)
+        # the point path's data: all tables' values per breakpoint, as lists and as arrays (one
+        # variable), or each table's rows of columns (two)
         d = np.array(self._data)
         self._points = d.T.tolist() if d.ndim == 2 else d.tolist()
+        self._knots = d.T.copy() if d.ndim == 2 else None
 
     def fill(self, s: list, env: Inputs) -> None:
         """Put each table's value at the inputs ``env`` into its slot of ``s``."""
-        x = [_value(env[v]) for v in self.variables]
-        if all(type(v) is float for v in x):
-            vals = self._point(*x)
-        elif len(x) == 1:
-            j, k = knot_array(self.grids[0], x[0])
-            vals = [_at1_array(x[0], self.grids[0], d, j, k) for d in self._data]
+        v = self.variables
+        x = env[v[0]]
+        y = None if len(v) == 1 else env[v[1]]
+        if type(x) is float and (y is None or type(y) is float):
+            vals = self._point(x, y)
+        elif y is None:
+            x = _value(x)
+            j, k = knot_array(self.grids[0], x)
+            vals = [_at1_array(x, self.grids[0], d, j, k) for d in self._data]
         else:
-            (i, fr), (j, fc) = (bracket_array(g, v) for g, v in zip(self.grids, x, strict=True))
+            (i, fr), (j, fc) = bracket_array(self.grids[0], x), bracket_array(self.grids[1], y)
             vals = [_at2_array(fr, fc, d, i, j) for d in self._data]
-        for k, v in zip(self.slots, vals, strict=True):
-            s[k] = v
+        for k, val in zip(self.slots, vals, strict=True):
+            s[k] = val
 
     def _point(self, x: float, y: float | None = None) -> list[float]:
         """Every table's value at one point (:func:`interp1_point`, :func:`interp2_point`)."""
@@ -201,8 +206,9 @@ class _TableGroup:
             j, hit = knot(xp, x)
             if hit:
                 return by_knot[j]
-            dx, t = xp[j + 1] - xp[j], x - xp[j]
-            return [lerp(f0, f1, dx, t) for f0, f1 in zip(by_knot[j], by_knot[j + 1], strict=True)]
+            # all tables at once (numpy's float64 arithmetic rounds as Python's: the same numbers)
+            knots = self._knots
+            return lerp(knots[j], knots[j + 1], xp[j + 1] - xp[j], x - xp[j]).tolist()
         (i, fr), (j, fc) = bracket(self._grid_lists[0], x), bracket(self._grid_lists[1], y)
         return [_at2(fr, fc, d, i, j) for d in self._points]
 
