@@ -141,7 +141,9 @@ class F18Model:
             ]
         )
         self.axes: dict[str, list[Function]] = {}
-        axis_els = {a.get("name"): a.findall("function") for a in root.iter("axis")}
+        axis_els = {
+            a.get("name"): a.findall("function") for a in root.find("aerodynamics").findall("axis")
+        }
         for name, fs in axis_els.items():
             self.axes[name] = [parse_function(f) for f in fs]
         if set(self.axes) != set(AXES_FORCE + AXES_MOMENT):
