@@ -171,6 +171,7 @@ class _TableGroup:
         self.slots: list[int] = []
         self._data: list[np.ndarray] = []
         self._points: list = []
+        self._knots: np.ndarray | None = None
 
     def add(self, slot: int, data: np.ndarray) -> None:
         """Add a table's ``data`` (its values on the grid) with its program slot."""
