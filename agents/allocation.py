@@ -43,6 +43,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from agents.cas import body_accel_values
+
 Vec3 = tuple[float, float, float]
 
 __all__ = [
@@ -200,6 +202,9 @@ class SurfaceMonitor:
                 m[i] = lag[i] = last[i] = d[i]
 
 
+_PI, _TWO_PI = math.pi, 2.0 * math.pi  # FeedbackDelayMonitor's angle wrap
+
+
 class FeedbackDelayMonitor:
     """Detects a delayed body-rate sensor from the agent's own observation: the kinematic
     consistency of the measured Euler angles and the measured body rates ``w`` (rad, rad/s).
@@ -223,7 +228,7 @@ class FeedbackDelayMonitor:
         if not (dt_s > 0.0 and highpass_s > 0.0 and window_s > 0.0):
             raise ValueError("dt_s, highpass_s and window_s must be > 0")
         self.dt_s = dt_s
-        self._leak = 1.0 - leak_rad_s * dt_s
+        self._h, self._leak = 0.5 * dt_s, 1.0 - leak_rad_s * dt_s
         self._a_hp, self._a_w = min(dt_s / highpass_s, 1.0), min(dt_s / window_s, 1.0)
         self._min_sxx = min_rate_rad_s**2
         self.delay_threshold_s, self._confirm = delay_threshold_s, max(1, round(confirm_s / dt_s))
@@ -232,13 +237,9 @@ class FeedbackDelayMonitor:
     def reset(self) -> None:
         """Forget the history and the flags (start of an episode)."""
         self._prev: tuple[Vec3, Vec3] | None = None
-        self._m = [0.0, 0.0, 0.0]
-        self._d_bar = [0.0, 0.0, 0.0]
-        self._w_bar = [0.0, 0.0, 0.0]
-        self._sdw = [0.0, 0.0, 0.0]
-        self._sww = [0.0, 0.0, 0.0]
-        self._count = [0, 0, 0]
-        self._steps = 0
+        zero = (0.0, 0.0, 0.0)
+        self._m = self._d_bar = self._w_bar = self._sdw = self._sww = self._estimates = zero
+        self._count, self._steps = (0, 0, 0), 0
         self.flagged: tuple[bool, bool, bool] = (False, False, False)
         """Per body rate (p, q, r): flagged as delayed."""
         self.delays_s = [0.0, 0.0, 0.0]
@@ -248,42 +249,77 @@ class FeedbackDelayMonitor:
 
     def estimates_s(self) -> Vec3:
         """This step's delay estimate (s) per body rate (0 while it does not move)."""
-        e = [
-            sdw / sww if sww > self._min_sxx else 0.0
-            for sdw, sww in zip(self._sdw, self._sww, strict=True)
-        ]
-        return e[0], e[1], e[2]
+        return self._estimates
 
     def update(self, x: Vec3, xdot: Vec3, w: Vec3, trig: tuple[float, ...]) -> bool:
         """One step with the measured Euler angles ``x`` (rad), ``xdot = T w`` (rad/s) of the
         measured body rates ``w`` (rad/s) and ``trig`` (``agents.cas.attitude_trig``, for
-        ``T^-1``); returns whether any rate is flagged."""
+        ``T^-1``); returns whether any rate is flagged. Each stage is written out per axis on
+        floats (running sums, no loops or lists: it runs every control step)."""
         self._steps += 1
         prev, self._prev = self._prev, (x, xdot)
         if prev is None:
-            self._w_bar = list(w)
+            self._w_bar = (w[0], w[1], w[2])
             return False
-        (px, pxd), h, m = prev, 0.5 * self.dt_s, self._m
-        for i in range(3):
-            dx = (x[i] - px[i] + math.pi) % (2.0 * math.pi) - math.pi
-            m[i] = self._leak * m[i] + dx - h * (xdot[i] + pxd[i])
-        sp, cp, st, ct, _ = trig[:5]
-        d = (m[0] - st * m[2], cp * m[1] + sp * ct * m[2], -sp * m[1] + cp * ct * m[2])
-        a_hp, a_w, flags = self._a_hp, self._a_w, list(self.flagged)
-        for i in range(3):
-            self._d_bar[i] += (d[i] - self._d_bar[i]) * a_hp
-            self._w_bar[i] += (w[i] - self._w_bar[i]) * a_hp
-            dh, wh = d[i] - self._d_bar[i], w[i] - self._w_bar[i]
-            self._sdw[i] += (dh * wh - self._sdw[i]) * a_w
-            self._sww[i] += (wh * wh - self._sww[i]) * a_w
-        for i, est in enumerate(self.estimates_s()):
+        # the mismatch m (Euler angles, trapezoid, leaky), angle steps wrapped to +-pi
+        (px0, px1, px2), (pd0, pd1, pd2) = prev
+        x0, x1, x2 = x
+        xd0, xd1, xd2 = xdot
+        m0, m1, m2 = self._m
+        h, leak = self._h, self._leak
+        m0 = leak * m0 + ((x0 - px0 + _PI) % _TWO_PI - _PI) - h * (xd0 + pd0)
+        m1 = leak * m1 + ((x1 - px1 + _PI) % _TWO_PI - _PI) - h * (xd1 + pd1)
+        m2 = leak * m2 + ((x2 - px2 + _PI) % _TWO_PI - _PI) - h * (xd2 + pd2)
+        self._m = (m0, m1, m2)
+        d0, d1, d2 = body_accel_values(m0, m1, m2, trig)  # T^-1 m, body axes
+        # high-pass both (means over highpass_s), then the windowed sums of d w and w^2
+        a_hp, a_w = self._a_hp, self._a_w
+        db0, db1, db2 = self._d_bar
+        wb0, wb1, wb2 = self._w_bar
+        w0, w1, w2 = w
+        db0, db1, db2 = db0 + (d0 - db0) * a_hp, db1 + (d1 - db1) * a_hp, db2 + (d2 - db2) * a_hp
+        wb0, wb1, wb2 = wb0 + (w0 - wb0) * a_hp, wb1 + (w1 - wb1) * a_hp, wb2 + (w2 - wb2) * a_hp
+        self._d_bar, self._w_bar = (db0, db1, db2), (wb0, wb1, wb2)
+        dh0, dh1, dh2 = d0 - db0, d1 - db1, d2 - db2
+        wh0, wh1, wh2 = w0 - wb0, w1 - wb1, w2 - wb2
+        s0, s1, s2 = self._sdw
+        s0, s1, s2 = (
+            s0 + (dh0 * wh0 - s0) * a_w,
+            s1 + (dh1 * wh1 - s1) * a_w,
+            s2 + (dh2 * wh2 - s2) * a_w,
+        )
+        self._sdw = (s0, s1, s2)
+        v0, v1, v2 = self._sww
+        v0, v1, v2 = (
+            v0 + (wh0 * wh0 - v0) * a_w,
+            v1 + (wh1 * wh1 - v1) * a_w,
+            v2 + (wh2 * wh2 - v2) * a_w,
+        )
+        self._sww = (v0, v1, v2)
+        # the regression tau = <d w> / <w^2> where the rate moves
+        lo = self._min_sxx
+        e0 = s0 / v0 if v0 > lo else 0.0
+        e1 = s1 / v1 if v1 > lo else 0.0
+        e2 = s2 / v2 if v2 > lo else 0.0
+        self._estimates = (e0, e1, e2)
+        thr = self.delay_threshold_s
+        if e0 > thr or e1 > thr or e2 > thr or self.flagged != (False, False, False):
+            return self._confirm_flags()
+        self._count = (0, 0, 0)
+        return False
+
+    def _confirm_flags(self) -> bool:
+        """The flags' stage when an estimate is above the threshold or a rate is flagged:
+        count, flag after ``confirm_s``, keep each flagged rate's largest estimate."""
+        flags, count, delays = list(self.flagged), list(self._count), self.delays_s
+        for i, est in enumerate(self._estimates):
             if flags[i]:
-                self.delays_s[i] = max(self.delays_s[i], est)
+                delays[i] = max(delays[i], est)
             elif est > self.delay_threshold_s:
-                self._count[i] += 1
-                if self._count[i] >= self._confirm:
-                    flags[i], self.delays_s[i], self.detected_step[i] = True, est, self._steps
+                count[i] += 1
+                if count[i] >= self._confirm:
+                    flags[i], delays[i], self.detected_step[i] = True, est, self._steps
             else:
-                self._count[i] = 0
-        self.flagged = (flags[0], flags[1], flags[2])
+                count[i] = 0
+        self.flagged, self._count = (flags[0], flags[1], flags[2]), (count[0], count[1], count[2])
         return flags[0] or flags[1] or flags[2]
