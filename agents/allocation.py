@@ -236,9 +236,10 @@ class FeedbackDelayMonitor:
 
     def reset(self) -> None:
         """Forget the history and the flags (start of an episode)."""
-        self._prev: tuple[Vec3, Vec3] | None = None
-        zero = (0.0, 0.0, 0.0)
-        self._m = self._d_bar = self._w_bar = self._sdw = self._sww = self._estimates = zero
+        self._state: tuple[float, ...] = (0.0,) * 24
+        """The last step's Euler angles and rates (6), the mismatch (3), its and the rates'
+        high-pass means (3 + 3), the running sums <d w> and <w^2> (3 + 3) and the delay
+        estimates (3)."""
         self._count, self._steps = (0, 0, 0), 0
         self.flagged: tuple[bool, bool, bool] = (False, False, False)
         """Per body rate (p, q, r): flagged as delayed."""
@@ -249,59 +250,50 @@ class FeedbackDelayMonitor:
 
     def estimates_s(self) -> Vec3:
         """This step's delay estimate (s) per body rate (0 while it does not move)."""
-        return self._estimates
+        return self._state[21:]
 
     def update(self, x: Vec3, xdot: Vec3, w: Vec3, trig: tuple[float, ...]) -> bool:
         """One step with the measured Euler angles ``x`` (rad), ``xdot = T w`` (rad/s) of the
         measured body rates ``w`` (rad/s) and ``trig`` (``agents.cas.attitude_trig``, for
         ``T^-1``); returns whether any rate is flagged. Each stage is written out per axis on
-        floats (running sums, no loops or lists: it runs every control step)."""
+        floats (running sums in one tuple, no loops or lists: it runs every control step)."""
         self._steps += 1
-        prev, self._prev = self._prev, (x, xdot)
-        if prev is None:
-            self._w_bar = (w[0], w[1], w[2])
-            return False
-        # the mismatch m (Euler angles, trapezoid, leaky), angle steps wrapped to +-pi
-        (px0, px1, px2), (pd0, pd1, pd2) = prev
         x0, x1, x2 = x
         xd0, xd1, xd2 = xdot
-        m0, m1, m2 = self._m
-        h, leak = self._h, self._leak
-        m0 = leak * m0 + ((x0 - px0 + _PI) % _TWO_PI - _PI) - h * (xd0 + pd0)
-        m1 = leak * m1 + ((x1 - px1 + _PI) % _TWO_PI - _PI) - h * (xd1 + pd1)
-        m2 = leak * m2 + ((x2 - px2 + _PI) % _TWO_PI - _PI) - h * (xd2 + pd2)
-        self._m = (m0, m1, m2)
-        d0, d1, d2 = body_accel_values(m0, m1, m2, trig)  # T^-1 m, body axes
-        # high-pass both (means over highpass_s), then the windowed sums of d w and w^2
-        a_hp, a_w = self._a_hp, self._a_w
-        db0, db1, db2 = self._d_bar
-        wb0, wb1, wb2 = self._w_bar
         w0, w1, w2 = w
+        (px0, px1, px2, pd0, pd1, pd2, m0, m1, m2, db0, db1, db2, wb0, wb1, wb2,
+         s0, s1, s2, v0, v1, v2, e0, e1, e2) = self._state  # fmt: skip
+        if self._steps == 1:  # the first step: the history and the rates' means start here
+            self._state = (x0, x1, x2, xd0, xd1, xd2, m0, m1, m2, db0, db1, db2, w0, w1, w2,
+                           s0, s1, s2, v0, v1, v2, e0, e1, e2)  # fmt: skip
+            return False
+        # the mismatch m (Euler angles, trapezoid, leaky), angle steps wrapped to +-pi (the
+        # wrap's % is the identity inside [0, 2 pi), so it runs only outside)
+        t0, t1, t2 = x0 - px0 + _PI, x1 - px1 + _PI, x2 - px2 + _PI
+        if not (0.0 <= t0 < _TWO_PI and 0.0 <= t1 < _TWO_PI and 0.0 <= t2 < _TWO_PI):
+            t0, t1, t2 = t0 % _TWO_PI, t1 % _TWO_PI, t2 % _TWO_PI
+        h, leak = self._h, self._leak
+        m0 = leak * m0 + (t0 - _PI) - h * (xd0 + pd0)
+        m1 = leak * m1 + (t1 - _PI) - h * (xd1 + pd1)
+        m2 = leak * m2 + (t2 - _PI) - h * (xd2 + pd2)
+        d0, d1, d2 = body_accel_values(m0, m1, m2, trig)  # T^-1 m, body axes
+        # high-pass both (means over highpass_s), then the running sums of d w and w^2
+        a_hp, a_w = self._a_hp, self._a_w
         db0, db1, db2 = db0 + (d0 - db0) * a_hp, db1 + (d1 - db1) * a_hp, db2 + (d2 - db2) * a_hp
         wb0, wb1, wb2 = wb0 + (w0 - wb0) * a_hp, wb1 + (w1 - wb1) * a_hp, wb2 + (w2 - wb2) * a_hp
-        self._d_bar, self._w_bar = (db0, db1, db2), (wb0, wb1, wb2)
         dh0, dh1, dh2 = d0 - db0, d1 - db1, d2 - db2
         wh0, wh1, wh2 = w0 - wb0, w1 - wb1, w2 - wb2
-        s0, s1, s2 = self._sdw
-        s0, s1, s2 = (
-            s0 + (dh0 * wh0 - s0) * a_w,
-            s1 + (dh1 * wh1 - s1) * a_w,
-            s2 + (dh2 * wh2 - s2) * a_w,
-        )
-        self._sdw = (s0, s1, s2)
-        v0, v1, v2 = self._sww
-        v0, v1, v2 = (
-            v0 + (wh0 * wh0 - v0) * a_w,
-            v1 + (wh1 * wh1 - v1) * a_w,
-            v2 + (wh2 * wh2 - v2) * a_w,
-        )
-        self._sww = (v0, v1, v2)
+        s0, s1, s2 = (s0 + (dh0 * wh0 - s0) * a_w, s1 + (dh1 * wh1 - s1) * a_w,
+                      s2 + (dh2 * wh2 - s2) * a_w)  # fmt: skip
+        v0, v1, v2 = (v0 + (wh0 * wh0 - v0) * a_w, v1 + (wh1 * wh1 - v1) * a_w,
+                      v2 + (wh2 * wh2 - v2) * a_w)  # fmt: skip
         # the regression tau = <d w> / <w^2> where the rate moves
         lo = self._min_sxx
         e0 = s0 / v0 if v0 > lo else 0.0
         e1 = s1 / v1 if v1 > lo else 0.0
         e2 = s2 / v2 if v2 > lo else 0.0
-        self._estimates = (e0, e1, e2)
+        self._state = (x0, x1, x2, xd0, xd1, xd2, m0, m1, m2, db0, db1, db2, wb0, wb1, wb2,
+                       s0, s1, s2, v0, v1, v2, e0, e1, e2)  # fmt: skip
         thr = self.delay_threshold_s
         if e0 > thr or e1 > thr or e2 > thr or self.flagged != (False, False, False):
             return self._confirm_flags()
@@ -312,7 +304,7 @@ class FeedbackDelayMonitor:
         """The flags' stage when an estimate is above the threshold or a rate is flagged:
         count, flag after ``confirm_s``, keep each flagged rate's largest estimate."""
         flags, count, delays = list(self.flagged), list(self._count), self.delays_s
-        for i, est in enumerate(self._estimates):
+        for i, est in enumerate(self._state[21:]):
             if flags[i]:
                 delays[i] = max(delays[i], est)
             elif est > self.delay_threshold_s:
