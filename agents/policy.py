@@ -79,8 +79,8 @@ class StatefulPolicy:
 
     Batches: one observation ``(22,)`` or a batch of one ``(1, 22)`` steps this policy; a batch
     of ``n > 1`` rows (an SB3 ``VecEnv``) steps ``n`` independent copies
-    (:attr:`batch_members`, built fresh on the first such call), copy ``i`` resetting on its own
-    ``episode_start[i]``.
+    (:attr:`batch_members`, built fresh on the first such call), copy ``i`` stepped through its
+    own :meth:`predict` on row ``i`` (resetting on its own ``episode_start[i]``).
 
     Control step: the controller integrates at ``dt_s`` (s), which must be the env's
     (scenario ``dt_s`` x ``frame_skip``). :meth:`bind` takes it from the env; ``dt_s`` given at
@@ -160,10 +160,7 @@ class StatefulPolicy:
         )
         out = np.empty((n, 3), dtype=np.float32)
         for i, (member, row) in enumerate(zip(self.batch_members, obs, strict=True)):
-            _check_observation(row)
-            if starts[i]:
-                member.reset()
-            out[i] = member._step(row)
+            out[i] = member.predict(row, None, starts[i : i + 1] if starts[i] else None)[0]
         return out
 
     def reset(self) -> None:  # pragma: no cover - overridden

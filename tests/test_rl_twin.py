@@ -323,7 +323,7 @@ def test_twin_autoreset_draws_a_new_model_and_trims_it(tmp_path):
     venv.reset()
     first = venv.model_draws()
     for _ in range(10):
-        _, _, dones, _ = venv.step(np.zeros((4, 3), dtype=np.float32))
+        obs, _, dones, _ = venv.step(np.zeros((4, 3), dtype=np.float32))
         if dones.any():
             break
     assert dones.all()
@@ -339,4 +339,9 @@ def test_twin_autoreset_draws_a_new_model_and_trims_it(tmp_path):
     assert t["ok"].all()
     np.testing.assert_allclose(x["alpha_deg"], t["alpha_deg"], atol=1e-6)
     np.testing.assert_allclose(x["left_stab_deg"], t["stabilator_deg"], atol=1e-6)
+    # and the new episode's first observation shows that trim (not the old model's)
+    f = OBS_FIELDS.index
+    np.testing.assert_allclose(obs[:, f("alpha_deg")], t["alpha_deg"], atol=1e-4)
+    for stab in ("left_stab_deg", "right_stab_deg"):
+        np.testing.assert_allclose(obs[:, f(stab)], t["stabilator_deg"], atol=1e-4)
     venv.close()

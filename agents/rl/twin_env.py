@@ -8,7 +8,8 @@ the episode records of SB3's ``Monitor`` (``info["episode"]``, unscaled) and the
 scale; plus the
 task's domain randomization (:class:`TwinTask`), which only the twin can do per aircraft:
 model draws (aero axis scales, control power, inertia scale, CG shift, actuator bandwidth)
-through ``F18Twin.set_uncertainty``, set before each aircraft's trim; a partial loss and a
+through ``F18Twin.set_uncertainty``, set before each aircraft's trim (the vector env's
+``before_trim`` hook), so every episode starts trimmed as drawn; a partial loss and a
 stuck surface at drawn onsets through the twin's public failure API
 (``F18Twin.set_effectiveness`` / ``set_stuck``); and sensor noise on the observation. All
 draws come from one generator seeded with the run's seed, in a fixed order: a seed repeats
@@ -53,7 +54,8 @@ _ERR_OF = {
 
 
 MODEL_DRAWS = 3
-"""Draws of an autoreset aircraft's model before it keeps its previous one (no trim)."""
+"""Draws of an aircraft's model at a (re)set whose trims fail before it keeps its previous
+model (each failed trim also draws the episode anew)."""
 _MODEL_KNOBS = ("aero_scale", "control_power", "inertia_scale", "cg_shift_in",
                 "actuator_bandwidth")  # fmt: skip
 
@@ -113,6 +115,9 @@ class TwinTask(VecEnv):
         self._actions = np.zeros((self.num_envs, 3))
         self._t = np.zeros(self.num_envs)
         self._failures = (_Drawn("effectiveness", self.num_envs), _Drawn("stuck", self.num_envs))
+        self._kept = self.model_draws()
+        if spec.randomizes_model:  # each (re)set aircraft's model drawn before its trim
+            venv.venv.before_trim = self.before_trim
 
     # ------------------------------------------------------------------ randomization
     def draw_model(self, idx: np.ndarray) -> None:
@@ -136,28 +141,17 @@ class TwinTask(VecEnv):
         names and shapes)."""
         return {k: getattr(self.twin, k)[..., idx].copy() for k in _MODEL_KNOBS}
 
-    def _retrim(self, idx: np.ndarray) -> None:
-        """New models on the autoreset aircraft ``idx``, which the vector env has already
-        trimmed with their previous model: draw, trim again on the episode's initial
-        condition; rows with no trim draw again (:data:`MODEL_DRAWS` in all), then keep the
-        previous model, which trimmed there. (A vector-env hook called before its trim
-        would make this second trim unnecessary.)"""
-        before = self.model_draws(idx)
-        eps = [self.venv.venv.episode(int(i)) for i in idx]
-        todo = np.arange(len(idx))
-        for k in range(MODEL_DRAWS + 1):
-            rows = idx[todo]
-            if k < MODEL_DRAWS:
-                self.draw_model(rows)
-            else:
-                self.twin.set_uncertainty(rows, **{n: v[..., todo] for n, v in before.items()})
-            t = self.twin.trim(rows, mach=[eps[j].mach for j in todo],
-                               altitude_ft=[eps[j].altitude_ft for j in todo],
-                               heading_deg=[eps[j].heading_deg for j in todo],
-                               throttle=[eps[j].throttle for j in todo])  # fmt: skip
-            todo = todo[~t["ok"]]
-            if not len(todo):
-                return
+    def before_trim(self, idx: np.ndarray, attempt: int) -> None:
+        """The vector env's hook (``F18TwinVectorEnv.before_trim``) at every reset and
+        autoreset: aircraft ``idx`` get a new model (:meth:`draw_model`) that their trim
+        then starts from; after :data:`MODEL_DRAWS` attempts without a trim, the model they
+        had before."""
+        if attempt == 0:
+            self._kept = self.model_draws()
+        if attempt < MODEL_DRAWS:
+            self.draw_model(idx)
+        else:
+            self.twin.set_uncertainty(idx, **{k: v[..., idx] for k, v in self._kept.items()})
 
     def _draw_failures(self, idx: np.ndarray) -> None:
         """New episodes on aircraft ``idx``: a partial-loss and a stuck-surface onset."""
@@ -215,8 +209,7 @@ class TwinTask(VecEnv):
 
     # ------------------------------------------------------------------------- VecEnv
     def reset(self) -> np.ndarray:
-        self.draw_model(self._all)  # before the vector env's trims
-        obs = self.venv.reset()
+        obs = self.venv.reset()  # models drawn before the trims (before_trim)
         self._return[:], self._length[:] = 0.0, 0
         self._draw_failures(self._all)
         self._base = self._noisy(obs)
@@ -243,8 +236,6 @@ class TwinTask(VecEnv):
             fresh = self._noisy(obs[ended])
             seen[ended] = fresh
             self.state.reset_rows(ended, fresh)
-            if self.task.randomizes_model:
-                self._retrim(ended)
             self._draw_failures(ended)
         self._t += self.control_dt_s
         self._t[ended] = 0.0

@@ -418,7 +418,7 @@ class F18Twin:
         plant's ``set_initial_condition`` does: equator, wings level, no sideslip, zero body
         rates, actuators and engines settled at the commands, time 0. Arguments (deg, ft,
         Mach, throttle 0..1) broadcast over the selected aircraft."""
-        idx = self._index(idx)
+        idx = self.indices(idx)
         m = len(idx)
         mach, h, psi, alpha, gam, stab, rud, thr, lon = (
             np.broadcast_to(np.asarray(v, dtype=float), (m,))
@@ -452,7 +452,7 @@ class F18Twin:
         evaluation left (alpha-dot and ``nz_g`` use them); by default the state is evaluated
         ``passes`` times (default :data:`IC_PASSES`), each with the last one's, as repeated
         ``RunIC`` does."""
-        idx = self._index(idx)
+        idx = self.indices(idx)
         ti2ec = E.ti2ec(np.asarray(epa_rad, dtype=float))
         loc = E.geodetic(np.asarray(ecef_ft, dtype=float))
         ti2l = E.mat_mat(E.tec2l(loc), ti2ec)
@@ -561,7 +561,7 @@ class F18Twin:
         (ft/s); the filters restart from rest. ``seed`` reseeds the twin's noise generator."""
         if seed is not None:
             self.turbulence.rng = np.random.default_rng(seed)
-        self.turbulence.set(self._index(idx), severity_index, wind_speed_20ft_fps)
+        self.turbulence.set(self.indices(idx), severity_index, wind_speed_20ft_fps)
 
     def _systems(self, idx, settle: bool, mach, k):
         """Surfaces (positions, effective deflections, deg) and engines (pla, thrust of one
@@ -626,12 +626,12 @@ class F18Twin:
     def save(self, idx) -> dict[str, np.ndarray]:
         """Everything that is aircraft ``idx``'s (state, integrator and actuator memory,
         failures, commands): a copy for :meth:`restore`."""
-        idx = self._index(idx)
+        idx = self.indices(idx)
         return {k: v[..., idx].copy() for k, v in self._per_aircraft_arrays().items()}
 
     def restore(self, idx, saved: dict[str, np.ndarray]) -> None:
         """Put aircraft ``idx`` back as :meth:`save` found them."""
-        idx = self._index(idx)
+        idx = self.indices(idx)
         arrays = self._per_aircraft_arrays()
         for k, v in saved.items():
             arrays[k][..., idx] = v
@@ -643,12 +643,12 @@ class F18Twin:
         m = np.asarray(multiplier, dtype=float)
         if not np.all(np.isfinite(m) & (m >= 0.0) & (m <= 2.0)):
             raise ValueError(f"effectiveness of {surface} must be in [0, 2], got {multiplier!r}")
-        self.effectiveness[_surface_index(surface), self._index(idx)] = m
+        self.effectiveness[_surface_index(surface), self.indices(idx)] = m
 
     def set_stuck(self, idx, surface: str, position_deg=None) -> None:
         """Hold a surface of aircraft ``idx`` at ``position_deg`` (default: where it is now,
         deg); acts from the next step."""
-        k, idx = _surface_index(surface), self._index(idx)
+        k, idx = _surface_index(surface), self.indices(idx)
         pos = self.surface_deg[k, idx] if position_deg is None else position_deg
         pos = np.broadcast_to(np.asarray(pos, dtype=float), idx.shape)
         if not np.all(np.isfinite(pos)):
@@ -680,7 +680,7 @@ class F18Twin:
           ``f18-fcs.xml``); rate and position limits stay. The plant's
           ``faults.ActuatorBandwidth`` gives the same response while no limit acts.
         """
-        idx = self._index(idx)
+        idx = self.indices(idx)
         knobs = (("aero_scale", aero_scale, 0.0, 10.0), ("control_power", control_power, 0.0, 2.0),
                  ("inertia_scale", inertia_scale, 1e-3, 1e3),
                  ("cg_shift_in", cg_shift_in, -1e3, 1e3),
@@ -708,7 +708,7 @@ class F18Twin:
 
     def clear_failures(self, idx=slice(None)) -> None:
         """Restore every surface of aircraft ``idx`` to healthy."""
-        idx = self._index(idx)
+        idx = self.indices(idx)
         self.effectiveness[:, idx] = 1.0
         self.stuck[:, idx] = False
         self.stuck_deg[:, idx] = 0.0
@@ -721,7 +721,9 @@ class F18Twin:
         r["latitude_deg"], r["longitude_deg"] = E.lat_lon_deg(E.eci_to_ecef(self.r_i, self.epa))
         return np.stack([r[name] for name in STATE_FIELDS], axis=1)
 
-    def _index(self, idx) -> np.ndarray:
+    def indices(self, idx) -> np.ndarray:
+        """The aircraft indices (int array) a selection ``idx`` names: a slice, a sequence of
+        indices or a boolean mask over the ``n`` aircraft, as numpy indexes them."""
         return np.arange(self.n)[idx]
 
 

@@ -98,7 +98,7 @@ def trim_batch(
     throttle 0..1, as the plant's trim requires). ``guess``: start from
     :func:`initial_guess` (else from :data:`DEFAULT_GUESS`); the solution is the same to
     the tolerance, in about half the iterations."""
-    idx = twin._index(idx) if hasattr(twin, "_index") else idx
+    idx = twin.indices(idx)
     m = len(idx)
     cond = {
         "mach": np.broadcast_to(np.asarray(mach, float), (m,)),

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Any, ClassVar
 
@@ -57,6 +57,9 @@ class F18TwinVectorEnv(gymnasium.vector.VectorEnv):
     reward 0 and ``terminated = truncated = False``. ``"SameStep"``: the aircraft is reset
     within the ending step; the returned observation is the new episode's and the last one
     is ``info["final_obs"]`` (rows where ``info["_final_obs"]``), with ``final_info`` alike.
+    ``before_trim`` (constructor argument and attribute) is called before each (re)set
+    aircraft's trim, e.g. to draw its model there: the first observation is then that model's
+    trim.
 
     ## Seeding
 
@@ -90,6 +93,7 @@ class F18TwinVectorEnv(gymnasium.vector.VectorEnv):
         frame_skip: int = 1,
         reward: RewardConfig | Mapping[str, Any] | None = None,
         autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+        before_trim: Callable[[np.ndarray, int], None] | None = None,
     ):
         sc = scenarios.load(scenario)
         if sc.is_grid:
@@ -132,6 +136,13 @@ class F18TwinVectorEnv(gymnasium.vector.VectorEnv):
         self._reason = np.zeros(n, dtype=np.int8)
         self._cond_groups = None
         self._overrides: dict[str, float] = {}
+        self.before_trim = before_trim
+        """None, or called as ``before_trim(idx, attempt)`` just before the trim of aircraft
+        ``idx`` (int array) at every reset and autoreset, so that a caller can set the model
+        they fly (``F18Twin.set_uncertainty``) and have it trimmed as it is: ``attempt`` 0, then
+        1, 2, ... for the aircraft whose last draw had no trim (each attempt draws their
+        episode anew; with a hook, a fixed initial condition is also tried up to
+        :data:`MAX_TRIM_DRAWS` times)."""
 
     # ---------------------------------------------------------------------------------- reset
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -159,7 +170,7 @@ class F18TwinVectorEnv(gymnasium.vector.VectorEnv):
         return self._obs.copy(), self._info(np.zeros(self.num_envs), np.zeros((5, self.num_envs)))
 
     def _reset_idx(self, idx: np.ndarray) -> None:
-        """Draw, trim and start new episodes on aircraft ``idx``."""
+        """Draw, trim (after :attr:`before_trim`) and start new episodes on aircraft ``idx``."""
         sc, tw = self.scenario, self.twin
         todo, tries = np.asarray(idx), 0
         while len(todo):
@@ -175,13 +186,16 @@ class F18TwinVectorEnv(gymnasium.vector.VectorEnv):
                 )
             tw.clear_failures(todo)
             tw.set_turbulence(todo, 0, 0.0)
+            if self.before_trim is not None:
+                self.before_trim(todo, tries)
             t = tw.trim(todo, mach=[e.mach for e in eps], altitude_ft=[e.altitude_ft for e in eps],
                         heading_deg=[e.heading_deg for e in eps],
                         throttle=[e.throttle for e in eps])  # fmt: skip
             for i, e in zip(todo[t["ok"]], np.array(eps, dtype=object)[t["ok"]], strict=True):
                 self._start(int(i), e)
             todo, tries = todo[~t["ok"]], tries + 1
-            if len(todo) and tries >= (MAX_TRIM_DRAWS if self._random_ic() else 1):
+            retry = self._random_ic() or self.before_trim is not None
+            if len(todo) and tries >= (MAX_TRIM_DRAWS if retry else 1):
                 raise TrimError(f"scenario '{sc.id}': no trim for aircraft {todo.tolist()} "
                                 f"after {tries} draw(s) of the initial condition")  # fmt: skip
         self._steps[idx] = 0
