@@ -1,17 +1,18 @@
 """Instructions (or CPU microseconds) per ``predict`` of one agent, on recorded observations.
 
-The agent flies ``high-g-turn`` in the env for ``--record`` steps (so NN2 and the monitors see
-the maneuver's inputs); a fresh agent then replays those observations, the first ``--warmup``
-untimed, the next ``--calls`` measured. The diagnostics-only exact inversion alongside NN1 is
-off (``exact_alongside=False``), as in ``benchmarks/policy_speed.py``. Instruction counts do not
-move with the machine's load, so they compare two commits on a shared machine:
+The agent flies ``high-g-turn`` in the env for ``--warmup`` + ``--calls`` steps (so NN2 and the
+monitors see the maneuver's inputs); a fresh agent then replays those observations, the first
+``--warmup`` untimed, the next ``--calls`` measured. The diagnostics-only exact inversion
+alongside NN1 is off (``exact_alongside=False``), as in ``benchmarks/policy_speed.py``.
+Instruction counts do not move with the machine's load, so they compare two commits on a shared
+machine:
 
     python benchmarks/predict_count.py --count [--agent nn1+nn2]
 
 runs this script again under ``valgrind --tool=callgrind --instr-atstart=no``, switches the
 instrumentation on around the measured calls only (``callgrind_control -i on/off``) and prints
-the instructions per call from the "Collected" total valgrind reports at exit (about 0.3 M of
-it, 0.6 k per call at 500 calls, is the switching itself). Needs valgrind. Without ``--count``
+the instructions per call from the "Collected" total valgrind reports at exit (about 0.5 M of
+it, 1 k per call at 500 calls, is the switching itself). Needs valgrind. Without ``--count``
 it prints the best CPU time (``time.process_time``) per call over ``--repeats`` replays.
 """
 

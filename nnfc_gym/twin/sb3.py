@@ -24,7 +24,7 @@ from nnfc_gym.twin.vector_env import F18TwinVectorEnv
 
 class SB3TwinVecEnv(VecEnv):
     """:class:`F18TwinVectorEnv` (SAME_STEP autoreset) as an SB3 ``VecEnv``; keyword
-    arguments go to it (``scenario``, ``frame_skip``, ``reward``)."""
+    arguments go to it (``scenario``, ``frame_skip``, ``reward``, ``before_trim``)."""
 
     def __init__(self, num_envs: int, **kwargs: Any):
         self.venv = F18TwinVectorEnv(num_envs, autoreset_mode="SameStep", **kwargs)
