@@ -45,7 +45,7 @@ from agents.cas import (
 )
 from agents.ndi import control_linearization, exact_deflections
 from agents.nn1 import ALPHA_ORIGIN_DEG, NN1
-from agents.nn2 import MACH_ORIGIN, NN2, NN2Config
+from agents.nn2 import MACH_ORIGIN, NN2, NN2Config, u_polynomial_coeffs
 from agents.policy import StatefulPolicy
 from nnfc_gym.actions import ACTION_CENTER_DEG, ACTION_HALF_RANGE_DEG, ACTION_SURFACES
 from nnfc_gym.env import OBS_FIELDS
@@ -137,6 +137,35 @@ def clip_to_travel(d: Vec3) -> Vec3:
         lo1 if d1 < lo1 else (hi1 if d1 > hi1 else d1),
         lo2 if d2 < lo2 else (hi2 if d2 > hi2 else d2),
     )
+
+
+def nn2_margins(nn2: NN2, base: np.ndarray, band: float = 0.0) -> list[float]:
+    """The margins of Eq. 16's fixed point per channel, ``1 + d(w^T beta)/du`` with NN2's
+    current weights and the shared ``base`` (``NN2.base`` at the flight condition): 1 where
+    ``u_ad`` does not depend on ``u``; at 0 the fixed point folds and ``u_ad`` jumps
+    (:class:`agents.nn2.FixedPointResult`'s ``margin``). Each is the smallest over ``u`` within
+    ``band`` times ``u_scale`` (rad/s^2) of NN2's last ``u`` (0: at it; the paper's cubic in
+    ``u``, whose slope is a quadratic, for ``band`` > 0)."""
+    c = u_polynomial_coeffs(nn2.weights, base, nn2.config.u_max_power).tolist()
+    k = (1.0 / nn2.config.u_scale_array).tolist()
+    out = []
+    for ci, ki, ui in zip(c, k, nn2.u.tolist(), strict=True):
+        z0 = ui * ki
+        zs = [z0]
+        if band > 0.0:
+            if len(ci) != 4:
+                raise ValueError("a margin over a band needs NN2's cubic in u (u_max_power 3)")
+            zs = [z0 - band, z0 + band]
+            if ci[3] > 0.0 and abs(-ci[2] / (3.0 * ci[3]) - z0) < band:  # the slope's minimum
+                zs.append(-ci[2] / (3.0 * ci[3]))
+        worst = math.inf
+        for z in zs:
+            dp = 0.0
+            for n in range(len(ci) - 1, 0, -1):  # Horner on p'(z) = sum n c_n z^(n-1)
+                dp = dp * z + n * ci[n]
+            worst = min(worst, 1.0 + dp * ki)
+        out.append(worst)
+    return out
 
 
 def surfaces_to_action(d: Vec3) -> np.ndarray:
@@ -316,6 +345,23 @@ class FLConfig:
     at 10 g: the delayed rate also feeds the inverse's damping and gyroscopic terms and the nz
     loop's assumed lag. Healthy sensors never flag (estimates at most 0.015 s on the paper's
     maneuvers, sensor noise included), so nominal flights are unchanged bit for bit."""
+    nn2_margin_min: float | None = 0.2
+    """Guard on Eq. 16 (beyond the paper): NN2's output is the fixed point
+    ``u_ad = w^T beta(v - u_ad)``, unique and well conditioned while its margin
+    ``1 + d(w^T beta)/du`` (:func:`nn2_margins`; 1 for weights that do not depend on ``u``)
+    stays above 0, the paper's Assumption 1. Below ``nn2_margin_min`` a channel's Eq. 31 step
+    is taken only if it does not lower that margin (:meth:`FeedbackLinearizingPolicy.adapt`).
+    Under a persistent error the weights can drift toward the fold: on failure-campaign
+    samples 158 and 233 (seed 0; a stabilator at 1.8 % and 10 % effectiveness, which no
+    monitor sees) the yaw channel's margin fell at 0.04-0.1 per second to 0, where ``u_ad``
+    jumped by 20-45 rad/s^2 in one step to the other branch of the fixed point and the
+    surfaces banged between their limits (8.2 g; 10 g). None: no guard. The paper's
+    maneuvers keep the margins above 0.7, so nominal flights are unchanged bit for bit."""
+    nn2_margin_band: float = 1.0
+    """The guard's margin is the smallest over ``u`` within this many ``u_scale`` of NN2's
+    last ``u`` (:func:`nn2_margins`): the operating point moves along the learned cubic, and
+    on sample 233 it moved into a fold in 0.6 s without the weights' help (margin 0.89 to
+    0.16 at the point)."""
     surface_monitor: bool = True
     """Detect a surface that does not follow its command (stuck, hard-over) from the measured
     positions (:class:`agents.allocation.SurfaceMonitor`) and allocate around it (with
@@ -539,7 +585,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             b = tuple(lin[1].ravel().tolist()) if lin is not None else None
             self.hedge(d_des, d, act, b, alpha, mach, qs, rows)
         if adaptive is not None:
-            adaptive.update_values(self._dt, e, e_dot, self._kp_ro, self._kd_ro)
+            self.adapt(e, e_dot, (mach, alpha, alt))
         self._last = (v, u, u_ad, converged, d, nn1_d, exact, e, self.cas.omega_c_values,
                       self.cas.nz_m)  # fmt: skip
         self._diagnostics = None
@@ -565,6 +611,26 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
                 n = min(len(hist), round(mon.delays_s[i] / dt))
                 o[j] += math.degrees(dt * sum(a[i] for a in hist[len(hist) - n :]))
         return o
+
+    def adapt(self, e: Vec3, e_dot: Vec3, condition: tuple[float, float, float]) -> None:
+        """The adaptive element's step (Eq. 31 for NN2) on this step's errors ``e`` (rad) and
+        ``e_dot`` (rad/s), with NN2's fold guard (``FLConfig.nn2_margin_min``): a channel whose
+        Eq. 16 margin at ``condition`` (Mach, alpha rad, altitude ft) is below the minimum keeps
+        its weights unless the step raises its margin."""
+        nn2, m_min = self.nn2, self.config.nn2_margin_min
+        if nn2 is None or m_min is None:
+            self.adaptive.update_values(self._dt, e, e_dot, self._kp_ro, self._kd_ro)
+            return
+        base, band = nn2.base(*condition), self.config.nn2_margin_band
+        before = nn2_margins(nn2, base, band)
+        low = [i for i in range(3) if before[i] < m_min]
+        saved = [nn2.weights[i].copy() for i in low]
+        nn2.update_values(self._dt, e, e_dot, self._kp_ro, self._kd_ro)
+        if low:
+            after = nn2_margins(nn2, base, band)
+            for i, w in zip(low, saved, strict=True):
+                if after[i] < before[i]:
+                    nn2.weights[i] = w
 
     def after_step(self, obs: list[float], action: np.ndarray) -> None:
         """Hook run at the end of every control step, after the adaptive element's update and

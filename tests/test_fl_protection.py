@@ -1,8 +1,8 @@
 """Envelope protection of the feedback-linearizing agents on failures their surface monitor
 cannot name, that leave them rolling, or that delay their feedback
-(agents.fl_policy.FLConfig.yaw_balance, failed_stab_release_roll, delay_monitor;
-agents.allocation.yaw_balance, FeedbackDelayMonitor): unit checks and short flights of
-failure-campaign samples (seed 0) that ended past the g limit before."""
+(agents.fl_policy.FLConfig.yaw_balance, failed_stab_release_roll, delay_monitor,
+nn2_margin_min; agents.allocation.yaw_balance, FeedbackDelayMonitor): unit checks and short
+flights of failure-campaign samples (seed 0) that ended past the g limit before."""
 
 from __future__ import annotations
 
@@ -10,12 +10,15 @@ import math
 from dataclasses import replace
 
 import gymnasium
+import numpy as np
 import pytest
 
 import nnfc_gym
 import scenarios
 from agents.allocation import FeedbackDelayMonitor, allocate, yaw_balance
 from agents.cas import attitude_trig
+from agents.fl_policy import nn2_margins
+from agents.nn2 import NN2
 from nnfc_gym.bench import registry
 from scenarios import Failure, Range
 from scenarios.families import OVER_G_G
@@ -88,6 +91,31 @@ def test_stabilator_hard_over_in_a_high_g_turn_releases_the_roll_reference():
     (``failed_stab_release_roll``) the first 18.6 s stay inside the g limits. About 4 s."""
     failure = Failure("left_stabilator", "hard_over", None, 0.484, limit="high")
     end, lo, hi = _fly(_at("high-g-turn", 0.7294, 14736.3, 98.15, failure, duration_s=18.6))
+    assert end == "time_limit"
+    assert OVER_G_G[0] < lo and hi < OVER_G_G[1]
+
+
+def test_nn2_margins_are_those_of_the_fixed_point():
+    nn2 = NN2()
+    rng = np.random.default_rng(0)
+    nn2.weights[...] = rng.normal(0.0, 0.3, nn2.weights.shape)
+    condition = (0.7, math.radians(4.0), 12000.0)
+    _, _, info = nn2.output(*condition, (1.5, -0.4, 0.2))
+    got = nn2_margins(nn2, nn2.base(*condition))
+    assert got == pytest.approx(info["margin"].tolist(), rel=1e-9, abs=1e-12)
+    nn2.weights[...] = 0.0  # weights that do not depend on u: margin 1
+    assert nn2_margins(nn2, nn2.base(*condition)) == [1.0, 1.0, 1.0]
+
+
+def test_nn2_does_not_adapt_into_the_fold_of_its_fixed_point():
+    """failure-campaign sample 158: the right stabilator keeps 1.8 % of its effectiveness from
+    0.55 s of the high-g turn (Mach 0.879, 8,917 ft), which no monitor sees. Under the
+    persistent yaw error NN2's yaw margin (``1 + d u_ad / du``, Eq. 16) fell from 1 to 0 by
+    19.9 s, where ``u_ad`` jumped from -4 to +16 rad/s^2 (the other branch of the fixed point)
+    and the surfaces banged between their limits: 10 g. With the guard (``nn2_margin_min``)
+    the 30 s complete inside -3.0 / +7.5 g. About 3 s of flight."""
+    failure = Failure("right_stabilator", "effectiveness", 0.018, 0.549)
+    end, lo, hi = _fly(_at("high-g-turn", 0.8786, 8917.1, 174.48, failure))
     assert end == "time_limit"
     assert OVER_G_G[0] < lo and hi < OVER_G_G[1]
 
