@@ -172,6 +172,14 @@ ALPHA_LIMITS_DEG: tuple[float, float] = (-10.0, 22.0)
 22 deg; -10 deg is well inside the envelope's -15 deg and NN1's training range."""
 
 
+FSR_LIMITS_G: tuple[float, float] = (-1.0, 6.0)
+"""The F/A-18's design limit-g for abrupt full-stick rolls (g) at or below its fighter design
+gross weight (42,097 lb; the model weighs 36,100 lb): -1.0 / +6.0 g, against +7.5 / -3.0 g
+symmetric, "due to the increased airframe and pylon loads that accompany high-g rolling
+maneuvers" (F/A-18 NATOPS, section 2.9.7.1 "Design Limit-g"). The degraded modes' g limits
+(``agents.fl_policy.FLConfig.failed_stab_nz_limits_g``, ``agents.gain_scheduled.GSConfig``)."""
+
+
 def protected_nz_command(
     nz_cmd: float, nz_alpha_min: float, nz_alpha_max: float, nz_limits_g: tuple[float, float],
     margin_g: float,

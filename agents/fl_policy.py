@@ -33,6 +33,7 @@ import numpy as np
 from agents.allocation import FeedbackDelayMonitor, SurfaceMonitor, allocate
 from agents.basis import GaussianBank
 from agents.cas import (
+    FSR_LIMITS_G,
     CASConfig,
     CommandAugmentation,
     Rows,
@@ -69,12 +70,6 @@ _MACH, _ALT, _QBAR = _IDX["mach"], _IDX["altitude_ft"], _IDX["qbar_psf"]
 _LS, _RS, _RUD = _IDX["left_stab_deg"], _IDX["right_stab_deg"], _IDX["rudder_deg"]
 _TRAVEL_T = tuple(tuple(float(v) for v in SURFACE_LIMITS_DEG[s]) for s in ACTION_SURFACES)
 _TWO_PI = 2.0 * math.pi
-FSR_LIMITS_G: tuple[float, float] = (-1.0, 6.0)
-"""The F/A-18's design limit-g for abrupt full-stick rolls (g) at or below its fighter design
-gross weight (42,097 lb; the model weighs 36,100 lb): -1.0 / +6.0 g, against +7.5 / -3.0 g
-symmetric, "due to the increased airframe and pylon loads that accompany high-g rolling
-maneuvers" (F/A-18 NATOPS, section 2.9.7.1 "Design Limit-g"). The degraded mode's g limits
-(``FLConfig.failed_stab_nz_limits_g``)."""
 
 
 def pd_law(

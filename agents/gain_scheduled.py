@@ -111,14 +111,15 @@ from typing import Any
 import numpy as np
 from scipy.linalg import expm, solve_continuous_are
 
-from agents.allocation import stab_pitch_priority
-from agents.cas import ControlLawConfig, EnvelopeLimits, LiftSlopeTable
+from agents.allocation import SurfaceMonitor, allocate, stab_pitch_priority
+from agents.cas import FSR_LIMITS_G, ControlLawConfig, EnvelopeLimits, LiftSlopeTable
 from agents.policy import Policy, StatefulPolicy
 from nnfc_gym.actions import ACTION_SURFACES, surfaces_deg_to_action
 from nnfc_gym.env import OBS_FIELDS
 from nnfc_gym.fileio import atomic_write
 from nnfc_gym.plant import (
     SURFACE_LIMITS_DEG,
+    SURFACE_RATE_LIMITS_DEG_S,
     F18Model,
     F18Plant,
     Trim,
@@ -486,6 +487,16 @@ class GSConfig(ControlLawConfig):
     pitch_priority: bool = True
     """Stabilator commands with pitch before roll (:func:`agents.allocation.stab_pitch_priority`)
     when the pitch and roll laws together ask for more than travel; False clips each surface."""
+    surface_monitor: bool = True
+    """Detect a surface that does not follow its command (stuck, hard-over) from the measured
+    positions (:class:`agents.allocation.SurfaceMonitor`, the feedback-linearizing agents'
+    monitor: a hard-over is flagged about 0.03 s after its onset) and, once exactly one
+    stabilator is flagged, fly the degraded mode for the rest of the episode: the healthy
+    stabilator takes the whole symmetric (pitch) part and no roll
+    (:func:`agents.allocation.allocate` with roll weight 0), the roll reference follows the
+    measured roll rate and its integrator holds, and the g limits become the rolling-pull
+    limits :data:`agents.cas.FSR_LIMITS_G`. The agent is never told of a failure; the monitor
+    never fires on healthy actuators, so nominal flights are unchanged bit for bit."""
 
 
 def step_metrics(t_s: np.ndarray, y: np.ndarray, target: float) -> dict[str, float]:
@@ -1023,6 +1034,8 @@ class GainScheduledPolicy(StatefulPolicy):
             raise ValueError(f"dt_s must be in (0, 0.1] s, got {self.config.dt_s!r}")
         self.diagnostics: dict[str, Any] = {}
         self.lift = LiftSlopeTable(F18Model()) if self.config.aoa_limiter else None
+        self.monitor: SurfaceMonitor | None = None
+        """The surface monitor (``GSConfig.surface_monitor``, fresh at each reset), else None."""
         self.reset()
 
     @property
@@ -1033,6 +1046,13 @@ class GainScheduledPolicy(StatefulPolicy):
     def _set_dt(self, dt_s: float) -> None:
         self.config = replace(self.config, dt_s=dt_s)
         self.reset()
+
+    def _make_monitor(self) -> SurfaceMonitor | None:
+        if not self.config.surface_monitor:
+            return None
+        lags = (STAB_LAG_RAD_S, STAB_LAG_RAD_S, RUDDER_LAG_RAD_S)
+        rates = tuple(float(SURFACE_RATE_LIMITS_DEG_S[a]) for a in ACTION_SURFACES)
+        return SurfaceMonitor(lags, rates, self.config.dt_s)
 
     def _fresh_copy(self) -> GainScheduledPolicy:
         return GainScheduledPolicy(self.table, self.config)
@@ -1045,6 +1065,11 @@ class GainScheduledPolicy(StatefulPolicy):
         self.z_nz = 0.0
         self.z_lat = np.zeros(2)
         self.diagnostics = {}
+        self.envelope = self.config.envelope
+        """The g and AOA limits in force (the degraded mode's g limits once it is entered)."""
+        self.degraded = False
+        """Whether the degraded mode (``GSConfig.surface_monitor``) is on."""
+        self.monitor = self._make_monitor()
 
     def _step(self, obs: np.ndarray) -> np.ndarray:
         """One step: the g and AOA limiters (:meth:`_protect`), scheduled trim and gains,
@@ -1054,6 +1079,10 @@ class GainScheduledPolicy(StatefulPolicy):
         (p_cmd, nz_cmd, p, q, r, alpha, beta, phi, theta, nz, mach, h, ls, rs, rud, qbar) = obs[
             _OBS_PICK
         ].tolist()
+        act = (ls, rs, rud)
+        failed = (False, False, False) if self.monitor is None else self.monitor.update(act)
+        if failed[0] != failed[1] and not self.degraded:
+            self.enter_degraded_mode()
         nz_cmd = self._protect(nz_cmd, mach, qbar)
         s = GainTable.unpack(self.table.interpolate(mach, h))
         v = max(mach * sound_speed_fps(h), 100.0)
@@ -1061,14 +1090,19 @@ class GainScheduledPolicy(StatefulPolicy):
             self._started = True
             self.nz_ref = nz
             self.p_ref = p
+        if self.degraded:  # the roll reference follows the aircraft
+            self.p_ref = p_cmd = p
         nz_ref, p_ref = self._prefilter(nz_cmd, p_cmd)
         g_v = G0_FPS2 / v * R2D  # deg/s per g
         de_c = self._pitch_law(s, nz_ref, nz, q, 0.5 * (ls + rs), theta, phi, g_v)
         r_s = self._stability_yaw_rate(s, p, r, alpha, theta, phi, g_v)
         da_c, dr_c = self._lateral_law(s, p_ref, (beta, p, r_s, 0.5 * (ls - rs), rud))
         cmd = np.array([de_c + da_c, de_c - da_c, dr_c])
-        clipped = self._allocate(cmd)
-        held = self._integrate(cmd, clipped, nz_ref - nz, np.array([p_ref - p, -beta]), s)
+        clipped = self._allocate(cmd, act, (failed[0], failed[1], False))  # a stuck rudder: as is
+        if self.monitor is not None:
+            self.monitor.commanded(tuple(clipped.tolist()))
+        e_lat = np.array([0.0 if self.degraded else p_ref - p, -beta])
+        held = self._integrate(cmd, clipped, nz_ref - nz, e_lat, s)
         self.diagnostics = {
             "deflections_cmd_deg": clipped,
             "deflections_unclipped_deg": cmd,
@@ -1097,9 +1131,25 @@ class GainScheduledPolicy(StatefulPolicy):
         lat_c = s["Nu_lat"] * p_ref - kl[:, :5] @ (np.array(x_lat) - x_ss) - kl[:, 5:] @ self.z_lat
         return float(lat_c[0]), float(lat_c[1])
 
-    def _allocate(self, cmd: np.ndarray) -> np.ndarray:
-        """Surface commands (deg) within travel for the laws' ``cmd`` (deg): pitch before roll
-        on the stabilators (``pitch_priority``), or each surface clipped."""
+    def enter_degraded_mode(self) -> None:
+        """The degraded mode (``GSConfig.surface_monitor``) from this step to the episode's
+        end: the rolling-pull g limits :data:`agents.cas.FSR_LIMITS_G` (g) on the nz command,
+        the roll reference on the measured roll rate, allocation around the flagged
+        stabilator (:meth:`reset` leaves it)."""
+        self.degraded = True
+        self.envelope = replace(self.envelope, nz_g=FSR_LIMITS_G)
+
+    def _allocate(
+        self, cmd: np.ndarray, act: tuple[float, float, float] | None = None,
+        failed: tuple[bool, bool, bool] = (False, False, False),
+    ) -> np.ndarray:  # fmt: skip
+        """Surface commands (deg) within travel for the laws' ``cmd`` (deg): around the
+        surfaces the monitor flags (``failed``; measured positions ``act``, deg;
+        :func:`agents.allocation.allocate`, roll weight 0), else pitch before roll on the
+        stabilators (``pitch_priority``), or each surface clipped."""
+        if any(failed) and act is not None:
+            travel = [tuple(t) for t in _TRAVEL.tolist()]
+            return np.array(allocate(tuple(cmd.tolist()), act, failed, travel, 0.0))
         clipped = np.minimum(np.maximum(cmd, _LO), _HI)
         if self.config.pitch_priority:
             left, right = stab_pitch_priority(float(cmd[0]), float(cmd[1]), _LO[0], _HI[0])
@@ -1109,7 +1159,7 @@ class GainScheduledPolicy(StatefulPolicy):
     def _protect(self, nz_cmd: float, mach: float, qbar_psf: float) -> float:
         """The g and AOA limiters (:meth:`agents.cas.EnvelopeLimits.nz_command`) on the nz
         command (g) at Mach and dynamic pressure (psf)."""
-        return self.config.envelope.nz_command(nz_cmd, self.lift, mach, qbar_psf)
+        return self.envelope.nz_command(nz_cmd, self.lift, mach, qbar_psf)
 
     def _prefilter(self, nz_cmd: float, p_cmd: float) -> tuple[float, float]:
         """The references (g, deg/s): first-order prefilters of the commands (forward Euler;

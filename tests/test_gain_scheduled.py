@@ -3,13 +3,14 @@ table, the policy's state handling, and the high-g turn grid flown on the real p
 
 import json
 import math
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-import nnfc_gym  # noqa: F401  (registers the env)
+import nnfc_gym
 import scenarios
 from agents.gain_scheduled import (
     RECORD_FILE,
@@ -27,6 +28,8 @@ from agents.policy import Policy
 from nnfc_gym.env import OBS_FIELDS
 from nnfc_gym.metrics import first_order_step_metrics
 from nnfc_gym.plant import F18Plant, flight_condition
+from scenarios import Failure, Range
+from scenarios.families import OVER_G_G
 
 GRID_MEMBERS = [m.id for m in scenarios.load("high-g-turn-grid").members]
 
@@ -227,8 +230,9 @@ def test_anti_windup_judges_pitch_on_the_symmetric_part_and_roll_on_the_differen
     """Issue 16: the allocation cuts roll to keep pitch; that must hold the lateral
     integrators only, while the pitch integrator goes on (it used to stop, since one of the two
     stabilators was always beyond travel in its direction). A symmetric command beyond travel
-    holds the pitch integrator."""
-    policy = make_gain_scheduled(table=table, dt_s=0.0058)
+    holds the pitch integrator. (The held observation's surfaces never move, which the surface
+    monitor would rightly flag: it is off here.)"""
+    policy = make_gain_scheduled(table=table, dt_s=0.0058, surface_monitor=False)
     obs = _held_observation(p_cmd_deg_s=200.0, nz_cmd_g=2.0)
     for _ in range(20):
         policy.predict(obs)
@@ -279,3 +283,28 @@ def test_holds_the_high_g_turn_grid(member):
         f"{np.max(np.abs(h['beta_deg'])):.2f} deg"
     )
     assert m.overshoot_pct < 10.0
+
+
+@pytest.mark.parametrize("monitor", [True, False])
+def test_stabilator_hard_over_in_a_pitch_doublet_stays_inside_the_g_limits(monitor):
+    """failure-campaign sample 146 (seed 0): the right stabilator goes hard over to +10.5 deg
+    at 0.55 s of the pitch doublet (Mach 0.891, 13,033 ft). Without the surface monitor the
+    linear laws keep asking the failed surface for pitch and roll and the flight ends at the
+    env's 10 g limit; with it (``GSConfig.surface_monitor``) the healthy stabilator takes the
+    pitch and the 10 s complete inside -3.0 / +7.5 g. About 1 s of flight each."""
+    sc = scenarios.load("pitch-doublet")
+    initial = replace(sc.initial, mach=Range.fixed(0.8906), altitude_ft=Range.fixed(13033.4),
+                      heading_deg=Range.fixed(3.77))  # fmt: skip
+    failure = Failure("right_stabilator", "hard_over", None, 0.5546, limit="high")
+    env = gym.make(nnfc_gym.ENV_ID, scenario=replace(sc, initial=initial, failures=(failure,)))
+    policy = make_gain_scheduled(dt_s=env.unwrapped.dt, surface_monitor=monitor)
+    obs, _ = env.reset(seed=0)
+    lo = hi = 1.0
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy.predict(obs)[0])
+        lo, hi = min(lo, info["state"]["nz_g"]), max(hi, info["state"]["nz_g"])
+        if terminated or truncated:
+            break
+    inside = info["end_reason"] == "time_limit" and OVER_G_G[0] < lo and hi < OVER_G_G[1]
+    assert inside == monitor
+    assert policy.degraded == monitor
