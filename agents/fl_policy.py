@@ -139,28 +139,35 @@ def nn2_margins(nn2: NN2, base: np.ndarray, band: float = 0.0) -> list[float]:
     current weights and the shared ``base`` (``NN2.base`` at the flight condition): 1 where
     ``u_ad`` does not depend on ``u``; at 0 the fixed point folds and ``u_ad`` jumps
     (:class:`agents.nn2.FixedPointResult`'s ``margin``). Each is the smallest over ``u`` within
-    ``band`` times ``u_scale`` (rad/s^2) of NN2's last ``u`` (0: at it; the paper's cubic in
-    ``u``, whose slope is a quadratic, for ``band`` > 0)."""
+    ``band`` times ``u_scale`` (rad/s^2) of NN2's last ``u`` (0: at it): the slope's value at
+    the band's ends and where it turns inside it."""
     c = u_polynomial_coeffs(nn2.weights, base, nn2.config.u_max_power).tolist()
     k = (1.0 / nn2.config.u_scale_array).tolist()
     out = []
     for ci, ki, ui in zip(c, k, nn2.u.tolist(), strict=True):
+        slope = [n * ci[n] for n in range(1, len(ci))]  # dp/dz, z = u / u_scale, from z^0
         z0 = ui * ki
-        zs = [z0]
-        if band > 0.0:
-            if len(ci) != 4:
-                raise ValueError("a margin over a band needs NN2's cubic in u (u_max_power 3)")
-            zs = [z0 - band, z0 + band]
-            if ci[3] > 0.0 and abs(-ci[2] / (3.0 * ci[3]) - z0) < band:  # the slope's minimum
-                zs.append(-ci[2] / (3.0 * ci[3]))
+        zs = [z0] if band <= 0.0 else [z0 - band, z0 + band, *_turns(slope, z0, band)]
         worst = math.inf
         for z in zs:
             dp = 0.0
-            for n in range(len(ci) - 1, 0, -1):  # Horner on p'(z) = sum n c_n z^(n-1)
-                dp = dp * z + n * ci[n]
+            for a in reversed(slope):  # Horner
+                dp = dp * z + a
             worst = min(worst, 1.0 + dp * ki)
         out.append(worst)
     return out
+
+
+def _turns(slope: list[float], z0: float, band: float) -> list[float]:
+    """Where the polynomial ``slope`` (coefficients from z^0) turns within ``band`` of ``z0``."""
+    if len(slope) < 3:
+        return []
+    if len(slope) == 3:  # the paper's cubic in u: a quadratic slope
+        return [] if slope[2] == 0.0 or abs(-slope[1] / (2.0 * slope[2]) - z0) >= band else [
+            -slope[1] / (2.0 * slope[2])
+        ]  # fmt: skip
+    roots = np.polynomial.Polynomial(slope).deriv().roots()
+    return [float(r.real) for r in roots if abs(r.imag) < 1e-12 and abs(r.real - z0) < band]
 
 
 def surfaces_to_action(d: Vec3) -> np.ndarray:
@@ -357,6 +364,11 @@ class FLConfig:
     last ``u`` (:func:`nn2_margins`): the operating point moves along the learned cubic, and
     on sample 233 it moved into a fold in 0.6 s without the weights' help (margin 0.89 to
     0.16 at the point)."""
+    nn2_margin_clear: float = 0.3
+    nn2_margin_check_steps: int = 10
+    """While every margin is more than ``nn2_margin_clear`` above ``nn2_margin_min`` the guard
+    checks them every ``nn2_margin_check_steps`` control steps only (58 ms at 5.8 ms; the
+    fastest fall measured, on sample 233, is 0.07 in that time), else every step."""
     surface_monitor: bool = True
     """Detect a surface that does not follow its command (stuck, hard-over) from the measured
     positions (:class:`agents.allocation.SurfaceMonitor`) and allocate around it (with
@@ -504,6 +516,7 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
             self.monitor.reset()
         if self.delay_monitor is not None:
             self.delay_monitor.reset()
+        self._margin_wait = 0
         self._accel_history: deque[Vec3] = deque(maxlen=max(1, round(0.5 / self._dt)))
         if self.adaptive is not None:
             self.adaptive.reset()
@@ -611,13 +624,18 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         """The adaptive element's step (Eq. 31 for NN2) on this step's errors ``e`` (rad) and
         ``e_dot`` (rad/s), with NN2's fold guard (``FLConfig.nn2_margin_min``): a channel whose
         Eq. 16 margin at ``condition`` (Mach, alpha rad, altitude ft) is below the minimum keeps
-        its weights unless the step raises its margin."""
-        nn2, m_min = self.nn2, self.config.nn2_margin_min
-        if nn2 is None or m_min is None:
+        its weights unless the step raises its margin. While every margin is more than
+        ``nn2_margin_clear`` above the minimum they are checked every
+        ``nn2_margin_check_steps`` steps only (the check costs about half a policy step)."""
+        cfg, nn2 = self.config, self.nn2
+        self._margin_wait -= 1
+        if nn2 is None or cfg.nn2_margin_min is None or self._margin_wait > 0:
             self.adaptive.update_values(self._dt, e, e_dot, self._kp_ro, self._kd_ro)
             return
-        base, band = nn2.base(*condition), self.config.nn2_margin_band
+        base, band, m_min = nn2.base(*condition), cfg.nn2_margin_band, cfg.nn2_margin_min
         before = nn2_margins(nn2, base, band)
+        clear = min(before) > m_min + cfg.nn2_margin_clear
+        self._margin_wait = cfg.nn2_margin_check_steps if clear else 1
         low = [i for i in range(3) if before[i] < m_min]
         saved = [nn2.weights[i].copy() for i in low]
         nn2.update_values(self._dt, e, e_dot, self._kp_ro, self._kd_ro)
