@@ -556,16 +556,20 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         alpha, phi, theta = o[_ALPHA] * k, o[_PHI] * k, o[_THETA] * k
         trig = attitude_trig(phi, theta)
         rows = euler_rate_rows(trig)
-        if self.delay_monitor is not None:
-            o = self.delay_compensated(o, trig, rows)
         p, q, r = o[_P] * k, o[_Q] * k, o[_R] * k
+        psi = math.atan2(o[_SINPSI], o[_COSPSI])
+        xdot = mat3_vec(rows, p, q, r)  # Euler rates x' = T w, then T' w
+        mon = self.delay_monitor
+        if mon is not None and mon.update((phi, theta, psi), xdot, (p, q, r), trig):
+            o = self.delay_compensated(o)
+            p, q, r = o[_P] * k, o[_Q] * k, o[_R] * k
+            xdot = mat3_vec(rows, p, q, r)
         mach, alt, qbar = o[_MACH], o[_ALT], o[_QBAR]
         vt = mach * sound_speed_fps(alt)
         x, x_c, xdot_c, xddot_c = self.cas.advance(
             o[_PCMD] * k, o[_NZCMD], p, q, r, alpha, o[_BETA] * k, phi, theta,
-            math.atan2(o[_SINPSI], o[_COSPSI]), o[_NZ], mach, qbar, vt, trig, rows,
+            psi, o[_NZ], mach, qbar, vt, trig, rows,
         )  # fmt: skip
-        xdot = mat3_vec(rows, p, q, r)  # Euler rates x' = T w, then T' w
         if self._degraded and self.config.failed_stab_release_roll:
             self.cas.release_roll(x[0], xdot[0])  # the roll channel follows the aircraft
             x_c, xdot_c = (x[0], x_c[1], x_c[2]), (xdot[0], xdot_c[1], xdot_c[2])
@@ -601,18 +605,14 @@ class FeedbackLinearizingPolicy(StatefulPolicy):
         self.after_step(obs, action)
         return action
 
-    def delay_compensated(self, o: list[float], trig: Trig, rows: Rows) -> list[float]:
-        """The delay monitor's step on the measured attitude and body rates of the
-        observation ``o`` (floats, deg, deg/s; ``trig`` and ``T`` of its attitude), and the
-        observation to fly on: ``o`` itself, or a copy in which each rate the monitor flags as
-        delayed by ``tau`` (``FLConfig.delay_monitor``) is a Smith predictor's, the measurement
-        plus the body accelerations the inverse asked for over the last ``tau`` (the dynamics
-        it imposes, Eqs. 7-8), so the loops do not close through the delay."""
-        mon, k = self.delay_monitor, RAD_PER_DEG
-        w = (o[_P] * k, o[_Q] * k, o[_R] * k)
-        x = (o[_PHI] * k, o[_THETA] * k, math.atan2(o[_SINPSI], o[_COSPSI]))
-        if not mon.update(x, mat3_vec(rows, *w), w, trig):
-            return o
+    def delay_compensated(self, o: list[float]) -> list[float]:
+        """The observation to fly on once the delay monitor (``FLConfig.delay_monitor``, updated
+        by the step on the measured attitude and body rates) flags a rate: a copy of ``o``
+        (floats, deg, deg/s) in which each rate flagged as delayed by ``tau`` is a Smith
+        predictor's, the measurement plus the body accelerations the inverse asked for over the
+        last ``tau`` (the dynamics it imposes, Eqs. 7-8), so the loops do not close through the
+        delay."""
+        mon = self.delay_monitor
         o, hist, dt = list(o), list(self._accel_history), self._dt
         for i, j in enumerate((_P, _Q, _R)):
             if mon.flagged[i]:
