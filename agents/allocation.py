@@ -46,6 +46,11 @@ from collections.abc import Sequence
 from agents.cas import body_accel_values
 
 Vec3 = tuple[float, float, float]
+STAB_LAG_RAD_S = 30.0
+RUDDER_LAG_RAD_S = 40.0
+"""First-order bandwidths of the plant's actuators (``systems/f18-fcs.xml``, rad/s): the
+stabilators' and the rudder's, for the agents' actuator models (hedging, the surface monitor,
+the gain-scheduled design)."""
 
 __all__ = [
     "FeedbackDelayMonitor",

@@ -30,7 +30,13 @@ from typing import Any, Literal, Protocol
 
 import numpy as np
 
-from agents.allocation import FeedbackDelayMonitor, SurfaceMonitor, allocate
+from agents.allocation import (
+    RUDDER_LAG_RAD_S,
+    STAB_LAG_RAD_S,
+    FeedbackDelayMonitor,
+    SurfaceMonitor,
+    allocate,
+)
 from agents.basis import GaussianBank
 from agents.cas import (
     FSR_LIMITS_G,
@@ -55,9 +61,6 @@ from nnfc_gym.plant.atmosphere import sound_speed_fps
 from nnfc_gym.units import RAD_PER_DEG
 
 Vec3 = tuple[float, float, float]
-STAB_LAG_RAD_S = 30.0
-RUDDER_LAG_RAD_S = 40.0
-"""Bandwidths of the plant's actuators (``systems/f18-fcs.xml``), for hedging."""
 # The per-step path: observation indices and the travel as floats.
 _IDX = {name: i for i, name in enumerate(OBS_FIELDS)}
 _OBS_SHAPE = (len(OBS_FIELDS),)

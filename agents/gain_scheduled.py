@@ -111,7 +111,13 @@ from typing import Any
 import numpy as np
 from scipy.linalg import expm, solve_continuous_are
 
-from agents.allocation import SurfaceMonitor, allocate, stab_pitch_priority
+from agents.allocation import (
+    RUDDER_LAG_RAD_S,
+    STAB_LAG_RAD_S,
+    SurfaceMonitor,
+    allocate,
+    stab_pitch_priority,
+)
 from agents.cas import FSR_LIMITS_G, ControlLawConfig, EnvelopeLimits, LiftSlopeTable
 from agents.policy import Policy, StatefulPolicy
 from nnfc_gym.actions import ACTION_SURFACES, surfaces_deg_to_action
@@ -155,9 +161,6 @@ FORMAT_VERSION = 1
 MACH_GRID: tuple[float, ...] = tuple(round(0.3 + 0.1 * i, 2) for i in range(13))  # 0.3..1.5
 ALTITUDE_GRID_FT: tuple[float, ...] = (1000.0, 10000.0, 20000.0, 30000.0, 40000.0)
 DESIGN_THROTTLE = 1.0
-STAB_LAG_RAD_S = 30.0
-RUDDER_LAG_RAD_S = 40.0
-"""First-order actuator bandwidths of ``systems/f18-fcs.xml`` (rad/s)."""
 
 D2R, R2D = RAD_PER_DEG, DEG_PER_RAD
 
